@@ -1,0 +1,447 @@
+//! The harvester's configuration: every quantity of the paper's Tables 2 and 3, with
+//! its unit, plus the numerical settings the paper leaves implicit.
+//!
+//! `HarvesterConfig::paper_default()` is the paper's harvester exactly (Tables 2–3),
+//! except for the piezoelectric constant, whose printed value is a typo (see
+//! [`PiezoConfig::constant`]).
+//!
+//! # References
+//! - T. Mukogawa et al., "Piezoelectric flutter energy harvesting: Absolute nodal
+//!   coordinate formulation model and wind tunnel experiment", Tables 2 and 3.
+//! - `shared/reference/VALIDATION-DATA.md` for the piezoelectric constant.
+
+use serde::{Deserialize, Serialize};
+
+/// The whole harvester: beam, patch, piezo, circuit, damping, fluid, aero lattice,
+/// solver, excitation and initial condition.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct HarvesterConfig {
+    /// The PET beam (Table 2, "Beam" column).
+    pub beam: BeamConfig,
+    /// The piezoelectric patch bonded on the beam (Table 2, "Piezoelectric patch").
+    pub patch: PatchConfig,
+    /// Piezoelectric material constants (Table 2, Eq. 6).
+    pub piezo: PiezoConfig,
+    /// The electric circuit (Table 2, Eq. 13).
+    pub circuit: CircuitConfig,
+    /// Rayleigh damping (Table 2/3, Eq. 14).
+    pub damping: DampingConfig,
+    /// The air stream (Table 3).
+    pub fluid: FluidConfig,
+    /// The vortex lattice (Table 3).
+    pub aero: AeroConfig,
+    /// Time integration and nonlinear solver settings (Table 3: time step).
+    pub solver: SolverConfig,
+    /// The force that starts the flutter (paper §3.2).
+    pub excitation: ExcitationConfig,
+    /// The initial condition (paper §3.1: released static deflection).
+    pub initial: InitialConfig,
+}
+
+impl Default for HarvesterConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl HarvesterConfig {
+    /// The paper's harvester: Table 2 (beam, patch, circuit, damping) and Table 3
+    /// (fluid, lattice, wake, time step), with `b_p = 8e8 V/m` (see
+    /// [`PiezoConfig::constant`]).
+    pub fn paper_default() -> Self {
+        Self {
+            beam: BeamConfig::paper_default(),
+            patch: PatchConfig::paper_default(),
+            piezo: PiezoConfig::paper_default(),
+            circuit: CircuitConfig::paper_default(),
+            damping: DampingConfig::paper_default(),
+            fluid: FluidConfig::paper_default(),
+            aero: AeroConfig::paper_default(),
+            solver: SolverConfig::paper_default(),
+            excitation: ExcitationConfig::paper_default(),
+            initial: InitialConfig::paper_default(),
+        }
+    }
+}
+
+/// The bare PET beam (Table 2, "Beam" column). The beam is clamped at its leading
+/// edge (x = 0) with the flow along +x; it bends in the x–z plane.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BeamConfig {
+    /// Length L [m] along the flow (the aerodynamic chord). Table 2: 0.13 m.
+    pub length: f64,
+    /// Width b [m] across the flow (the aerodynamic span). Table 2: 0.06 m.
+    pub width: f64,
+    /// Thickness h [m]. Table 2: 2.5e-4 m.
+    pub thickness: f64,
+    /// Density ρ [kg/m³]. Table 2: 1400 kg/m³ (PET).
+    pub density: f64,
+    /// Young's modulus E [Pa]. Table 2: 5.4 GPa (PET).
+    pub youngs_modulus: f64,
+    /// Number of ANCF elements [-]. Table 2/3: 13.
+    pub elements: usize,
+    /// Boundary condition at x = 0. The paper's harvester: clamped.
+    pub root: EndCondition,
+    /// Boundary condition at x = L. The paper's harvester: free.
+    pub tip: EndCondition,
+}
+
+impl Default for BeamConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl BeamConfig {
+    /// Table 2, "Beam" column.
+    pub fn paper_default() -> Self {
+        Self {
+            length: 0.13,
+            width: 0.06,
+            thickness: 2.5e-4,
+            density: 1400.0,
+            youngs_modulus: 5.4e9,
+            elements: 13,
+            root: EndCondition::Clamped,
+            tip: EndCondition::Free,
+        }
+    }
+}
+
+/// Boundary condition at one end of the beam.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EndCondition {
+    /// Position and slope fixed (r and r_x prescribed).
+    Clamped,
+    /// Position fixed, slope free (r prescribed).
+    Pinned,
+    /// Nothing prescribed.
+    Free,
+}
+
+/// The piezoelectric patch (Table 2, "Piezoelectric patch" column): a PVDF film on a
+/// PET carrier, bonded to one face of the beam.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PatchConfig {
+    /// Length l_p [m] along the beam. Table 2: 0.05 m. Zero gives the bare beam.
+    pub length: f64,
+    /// Distance [m] of the patch's start from the root. The paper: 0 (at the root).
+    pub offset: f64,
+    /// Width w_p [m]. Table 2: 0.016 m.
+    pub width: f64,
+    /// PVDF thickness h_p [m]. Table 2: 1.1e-4 m.
+    pub pvdf_thickness: f64,
+    /// PVDF density [kg/m³]. Table 2: 1780 kg/m³.
+    pub pvdf_density: f64,
+    /// PVDF constant-charge Young's modulus c^D [Pa]. Table 2: 3.0 GPa.
+    pub pvdf_youngs_modulus: f64,
+    /// Thickness [m] of the PET carrier film of the patch. Table 2: 1.5e-4 m. Its
+    /// density and modulus are the beam's (PET).
+    pub carrier_thickness: f64,
+}
+
+impl Default for PatchConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl PatchConfig {
+    /// Table 2, "Piezoelectric patch" column.
+    pub fn paper_default() -> Self {
+        Self {
+            length: 0.05,
+            offset: 0.0,
+            width: 0.016,
+            pvdf_thickness: 1.1e-4,
+            pvdf_density: 1780.0,
+            pvdf_youngs_modulus: 3.0e9,
+            carrier_thickness: 1.5e-4,
+        }
+    }
+}
+
+/// Piezoelectric constants of Eq. 6: σ_x = c^D S_x − b_p D_z, E_z = −b_p S_x + D_z/ε^S.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PiezoConfig {
+    /// Piezoelectric constant b_p [V/m] (h31 = e31/ε^S).
+    ///
+    /// Table 2 prints 8e11 V/m. With c^D = 3 GPa and ε^S = 1.14e-10 F/m that gives
+    /// a coupling factor k² = b_p² ε^S / c^D ≈ 2.4e4, impossible (k² < 1 for any
+    /// material). 8e8 V/m gives k² ≈ 0.024 (k ≈ 0.16), in line with PVDF's
+    /// k31 ≈ 0.12 and h31 ≈ g31·Y ≈ 2–7e8 V/m: the printed exponent is taken as a
+    /// typo, and the default is 8e8 V/m (VALIDATION-DATA.md, "Piezoelectric patch").
+    pub constant: f64,
+    /// Constant-strain permittivity ε^S [F/m]. Table 2: 1.14e-10 F/m (ε_r ≈ 12.9).
+    pub permittivity: f64,
+}
+
+impl Default for PiezoConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl PiezoConfig {
+    /// Table 2, with b_p corrected to 8e8 V/m (see [`PiezoConfig::constant`]).
+    pub fn paper_default() -> Self {
+        Self { constant: 8.0e8, permittivity: 1.14e-10 }
+    }
+}
+
+/// The electric circuit of Fig. 1(b): a load R across the patch, whose internal
+/// leakage r is in parallel.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CircuitConfig {
+    /// Load resistance R [Ω]. Table 2: 1 MΩ. (An FMU input at run time.)
+    pub load_resistance: f64,
+    /// Internal (leakage) resistance r [Ω] of the patch. Table 2: 400 MΩ.
+    pub internal_resistance: f64,
+}
+
+impl Default for CircuitConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl CircuitConfig {
+    /// Table 2.
+    pub fn paper_default() -> Self {
+        Self { load_resistance: 1.0e6, internal_resistance: 4.0e8 }
+    }
+}
+
+/// Rayleigh damping C = αM + βK₀ (paper §2.1 and Eq. 14).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum DampingConfig {
+    /// α [1/s] and β [s] given directly. Table 2/3: α = 4.5 1/s, β = 1.3e-4 s.
+    Rayleigh {
+        /// Mass-proportional coefficient α [1/s].
+        alpha: f64,
+        /// Stiffness-proportional coefficient β [s].
+        beta: f64,
+    },
+    /// α, β from equal damping ratios ζ₁ = ζ₂ = ζ of the first two modes (Eq. 14).
+    ModalRatio {
+        /// Damping ratio ζ [-] of modes 1 and 2.
+        zeta: f64,
+    },
+}
+
+impl Default for DampingConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl DampingConfig {
+    /// Table 2/3: α = 4.5, β = 1.3e-4.
+    pub fn paper_default() -> Self {
+        DampingConfig::Rayleigh { alpha: 4.5, beta: 1.3e-4 }
+    }
+}
+
+/// The air stream.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FluidConfig {
+    /// Air density ρ_f [kg/m³]. Table 3: 1.2 kg/m³. Zero gives the beam in vacuum.
+    pub density: f64,
+    /// Flow speed U [m/s] along +x at t = 0 (an FMU input at run time). The paper
+    /// sweeps it (Fig. 9); the default is a speed at which the harvester flutters.
+    pub flow_speed: f64,
+}
+
+impl Default for FluidConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl FluidConfig {
+    /// Table 3 (density); flow speed in the flutter range of Fig. 9.
+    pub fn paper_default() -> Self {
+        Self { density: 1.2, flow_speed: 15.0 }
+    }
+}
+
+/// Spanwise distribution of the lattice's panel edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpanwiseSpacing {
+    /// Equal panel widths (the paper's).
+    Uniform,
+    /// Cosine spacing, finer at the tips.
+    Cosine,
+}
+
+/// The unsteady vortex lattice (Table 3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AeroConfig {
+    /// Bound panels along the chord (x) [-]. Table 3: 52 (4 per beam element).
+    pub panels_chordwise: usize,
+    /// Bound panels across the span (y) [-]. Table 3: 14.
+    pub panels_spanwise: usize,
+    /// Spanwise spacing of the panel edges. The paper: uniform.
+    pub spanwise_spacing: SpanwiseSpacing,
+    /// Total wake length [m] behind the trailing edge. Table 3: 0.13 × 1.5 m.
+    pub wake_length: f64,
+    /// Vortex core radius of the Biot–Savart kernel, as a fraction [-] of the
+    /// chordwise panel length.
+    pub core_radius: f64,
+    /// Convect the wake at the local velocity (true, free wake) or at the free
+    /// stream (false, prescribed wake).
+    pub free_wake: bool,
+    /// Use the mid-span symmetry plane (half the unknowns; exact without torsion).
+    pub symmetric: bool,
+}
+
+impl Default for AeroConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl AeroConfig {
+    /// Table 3.
+    pub fn paper_default() -> Self {
+        Self {
+            panels_chordwise: 52,
+            panels_spanwise: 14,
+            spanwise_spacing: SpanwiseSpacing::Uniform,
+            wake_length: 0.13 * 1.5,
+            core_radius: 0.05,
+            free_wake: true,
+            symmetric: true,
+        }
+    }
+}
+
+/// Time integration and the nonlinear solver.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverConfig {
+    /// Internal time step Δt [s]. Table 3: 1e-4 s. Independent of the FMI
+    /// communication step.
+    pub time_step: f64,
+    /// Spectral radius at infinity ρ∞ [-] of the generalised-α scheme (1: no
+    /// numerical dissipation; 0: asymptotic annihilation).
+    pub rho_inf: f64,
+    /// Relative residual tolerance [-] of the Newton iteration.
+    pub newton_tolerance: f64,
+    /// Maximum Newton iterations per step (or sub-iteration) [-].
+    pub newton_max_iterations: usize,
+    /// Relative tolerance [-] of the aero–structure sub-iterations (strong coupling).
+    pub coupling_tolerance: f64,
+    /// Maximum aero–structure sub-iterations per step [-].
+    pub coupling_max_iterations: usize,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl SolverConfig {
+    /// Table 3 (time step); the rest are this code's choices.
+    pub fn paper_default() -> Self {
+        Self {
+            time_step: 1.0e-4,
+            rho_inf: 0.9,
+            newton_tolerance: 1.0e-8,
+            newton_max_iterations: 20,
+            coupling_tolerance: 1.0e-6,
+            coupling_max_iterations: 30,
+        }
+    }
+}
+
+/// The force that starts the flutter (paper §3.2): constant, distributed uniformly
+/// over the beam in +z, from t = 0 to `duration`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExcitationConfig {
+    /// Total force [N]. Paper §3.2: 9.3e-2 N.
+    pub force: f64,
+    /// Duration [s]. Paper §3.2: 0.1 s.
+    pub duration: f64,
+}
+
+impl Default for ExcitationConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl ExcitationConfig {
+    /// Paper §3.2.
+    pub fn paper_default() -> Self {
+        Self { force: 9.3e-2, duration: 0.1 }
+    }
+}
+
+/// The initial condition (paper §3.1): the beam at rest, either straight or in the
+/// static deflection that puts the tip at `tip_deflection`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialConfig {
+    /// Initial static deflection [m] of the tip in +z, released at rest. The paper's
+    /// free-vibration test (Fig. 8): 0.04 m; its flutter runs start straight (0).
+    pub tip_deflection: f64,
+}
+
+impl Default for InitialConfig {
+    fn default() -> Self {
+        Self::paper_default()
+    }
+}
+
+impl InitialConfig {
+    /// Flutter runs start from the straight beam (paper §3.2).
+    pub fn paper_default() -> Self {
+        Self { tip_deflection: 0.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_default_round_trips_through_json() {
+        let c = HarvesterConfig::paper_default();
+        let s = serde_json::to_string(&c).unwrap();
+        let back: HarvesterConfig = serde_json::from_str(&s).unwrap();
+        assert_eq!(c, back);
+    }
+
+    #[test]
+    fn partial_json_fills_defaults() {
+        let c: HarvesterConfig = serde_json::from_str(r#"{"beam": {"elements": 8}}"#).unwrap();
+        assert_eq!(c.beam.elements, 8);
+        assert_eq!(c.beam.length, 0.13);
+        assert_eq!(c.aero.panels_chordwise, 52);
+    }
+
+    #[test]
+    fn unknown_fields_are_rejected() {
+        let r: Result<HarvesterConfig, _> = serde_json::from_str(r#"{"beam": {"lenght": 1}}"#);
+        assert!(r.is_err());
+    }
+
+    #[test]
+    fn wake_length_is_one_and_a_half_chords() {
+        let c = HarvesterConfig::paper_default();
+        assert!((c.aero.wake_length - 1.5 * c.beam.length).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,26 @@
+//! # FlutterHarvester
+//!
+//! A piezoelectric flutter energy harvester: a thin PET plate clamped at its leading
+//! edge in an axial air stream, with a PVDF patch near the root feeding a resistive
+//! load. The model couples
+//!
+//! - a nonlinear 2D ANCF cable beam ([`beam`], paper §2.1),
+//! - a 3D unsteady vortex lattice with a free wake ([`aero`], paper §2.2),
+//! - the piezoelectric patch and its circuit (paper §2.3),
+//!
+//! and ships as an FMI 2.0 co-simulation FMU.
+//!
+//! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
+//! circuit) per step → outputs. Physics modules never see the C ABI; only `fmi2`
+//! contains `unsafe`.
+//!
+//! # References
+//! T. Mukogawa et al., "Piezoelectric flutter energy harvesting: Absolute nodal
+//! coordinate formulation model and wind tunnel experiment" (the paper; its equation
+//! and table numbers are cited throughout).
+
+pub mod aero;
+pub mod beam;
+pub mod config;
+
+pub use config::HarvesterConfig;
