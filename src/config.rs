@@ -86,6 +86,15 @@ pub struct BeamConfig {
     pub root: EndCondition,
     /// Boundary condition at x = L. The paper's harvester: free.
     pub tip: EndCondition,
+    /// Bending curvature measure of the elastic energy (paper §2.3: κ = nᵀr_xx).
+    pub curvature: Curvature,
+    /// Gauss points per element (per section segment) for the axial energy
+    /// ½∫EA ε² dx. Fewer than the 5 of exact integration relieve membrane locking
+    /// (see `beam::element`).
+    pub axial_gauss_points: usize,
+    /// Gauss points per element (per section segment) for the bending energy
+    /// ½∫EI κ² dx.
+    pub bending_gauss_points: usize,
 }
 
 impl Default for BeamConfig {
@@ -106,6 +115,9 @@ impl BeamConfig {
             elements: 13,
             root: EndCondition::Clamped,
             tip: EndCondition::Free,
+            curvature: Curvature::Paper,
+            axial_gauss_points: 3,
+            bending_gauss_points: 4,
         }
     }
 }
@@ -120,6 +132,17 @@ pub enum EndCondition {
     Pinned,
     /// Nothing prescribed.
     Free,
+}
+
+/// Bending curvature measure of the ANCF cable element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Curvature {
+    /// The paper's κ = nᵀr_xx with n = [[0, −1], [1, 0]] r_x, i.e.
+    /// κ = x_x z_xx − z_x x_xx (exact when ‖r_x‖ = 1; paper §2.3).
+    Paper,
+    /// The exact curvature κ = (r_x × r_xx)/‖r_x‖³.
+    Exact,
 }
 
 /// The piezoelectric patch (Table 2, "Piezoelectric patch" column): a PVDF film on a

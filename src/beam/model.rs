@@ -1,0 +1,532 @@
+//! The assembled beam: elements on a mesh, boundary conditions, constant mass matrix,
+//! Rayleigh damping, generalised loads; the equation of motion (paper Eq. 3 without
+//! F_elec, F_aero)
+//!
+//! M q̈ + C q̇ + F_elastic(q) = Σ (active generalised loads),
+//!
+//! in the free coordinates q (the fixed ones stay at their reference values). It
+//! implements [`SecondOrderSystem`] with a [`BandMatrix`] Newton matrix.
+//!
+//! # References
+//! - Paper §2.1, Eq. 3; Eq. 5 (generalised forces Sᵀf).
+
+use serde::{Deserialize, Serialize};
+
+use crate::config::{BeamConfig, Curvature, EndCondition, HarvesterConfig, PatchConfig};
+
+use super::damping;
+use super::dynamics::{SecondOrderSystem, TangentCoefficients};
+use super::element::{CableElement, Mat8, Vec8};
+use super::linalg::{BandMatrix, MatrixAdd};
+use super::mesh::{DofMap, Mesh};
+use super::section::SectionField;
+use super::shape;
+
+/// Sentinel of a fixed coordinate in the gather map.
+const FIXED: usize = usize::MAX;
+
+/// A constant generalised force, optionally active only on [start, end).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BeamLoad {
+    /// Generalised force in the free coordinates.
+    pub force: Vec<f64>,
+    /// Active time window [start, end) [s]; `None`: always.
+    pub window: Option<(f64, f64)>,
+}
+
+impl BeamLoad {
+    /// Whether the load acts at time t.
+    pub fn is_active(&self, t: f64) -> bool {
+        self.window.is_none_or(|(a, b)| t >= a && t < b)
+    }
+}
+
+/// Options of the beam discretisation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Discretisation {
+    /// Curvature measure.
+    pub curvature: Curvature,
+    /// Gauss points per piece for the axial energy.
+    pub axial_gauss_points: usize,
+    /// Gauss points per piece for the bending energy.
+    pub bending_gauss_points: usize,
+}
+
+impl Discretisation {
+    /// From the beam configuration.
+    pub fn from_config(beam: &BeamConfig) -> Self {
+        Self {
+            curvature: beam.curvature,
+            axial_gauss_points: beam.axial_gauss_points,
+            bending_gauss_points: beam.bending_gauss_points,
+        }
+    }
+}
+
+/// The assembled ANCF beam.
+#[derive(Clone, Debug)]
+pub struct BeamModel {
+    /// The mesh and its coordinate slots.
+    pub mesh: Mesh,
+    /// Free / fixed coordinates.
+    pub dofs: DofMap,
+    /// Section properties along the beam.
+    pub sections: SectionField,
+    /// The elements (same order as `mesh.elements`).
+    pub elements: Vec<CableElement>,
+    /// Generalised loads (see [`BeamModel::add_load`]).
+    pub loads: Vec<BeamLoad>,
+    /// Per element: the free index of each local coordinate, or [`FIXED`].
+    gather: Vec<[usize; 8]>,
+    /// Per element: the coordinate values used where fixed.
+    fixed_values: Vec<Vec8>,
+    bandwidth: usize,
+    /// Constant mass matrix M = Σ∫ρA SᵀS dx in the free coordinates.
+    mass: BandMatrix,
+    /// Rayleigh damping C = αM + βK₀ (free coordinates), if any.
+    damping: Option<BandMatrix>,
+    rayleigh: (f64, f64),
+    floor: f64,
+}
+
+impl BeamModel {
+    /// The beam of the configuration without damping or loads: `beam.elements`
+    /// uniform elements, the patch as a section change, end conditions, curvature
+    /// and quadrature from `beam`.
+    pub fn new(beam: &BeamConfig, patch: &PatchConfig) -> Self {
+        let mesh = Mesh::chain(beam.length, beam.elements);
+        Self::with_mesh(
+            mesh,
+            SectionField::new(beam, patch),
+            beam.root,
+            beam.tip,
+            Discretisation::from_config(beam),
+        )
+    }
+
+    /// The configured harvester's beam with its Rayleigh damping
+    /// ([`crate::config::DampingConfig`]; Eq. 14 for `ModalRatio`).
+    pub fn from_config(config: &HarvesterConfig) -> Self {
+        let mut m = Self::new(&config.beam, &config.patch);
+        let (alpha, beta) = damping::rayleigh_coefficients(&config.damping, &m);
+        m.set_rayleigh(alpha, beta);
+        m
+    }
+
+    /// A beam on any mesh (e.g. with hinges).
+    pub fn with_mesh(
+        mesh: Mesh,
+        sections: SectionField,
+        root: EndCondition,
+        tip: EndCondition,
+        disc: Discretisation,
+    ) -> Self {
+        let fixed = mesh.fixed_coordinates(root, tip);
+        let dofs = DofMap::new(&mesh, &fixed);
+        let elements: Vec<CableElement> = mesh
+            .elements
+            .iter()
+            .map(|el| {
+                CableElement::new(
+                    el.x0,
+                    el.length,
+                    &sections,
+                    disc.curvature,
+                    disc.axial_gauss_points,
+                    disc.bending_gauss_points,
+                )
+            })
+            .collect();
+        let gather: Vec<[usize; 8]> =
+            mesh.elements.iter().map(|el| el.dofs.map(|d| dofs.free_index[d].unwrap_or(FIXED))).collect();
+        let fixed_values = mesh.elements.iter().map(|el| el.dofs.map(|d| dofs.reference[d])).collect();
+        let bandwidth = dofs.bandwidth(&mesh);
+        let n = dofs.len();
+        let mut mass = BandMatrix::zeros(n, bandwidth, bandwidth);
+        for (el, g) in elements.iter().zip(&gather) {
+            let me = el.mass_matrix();
+            scatter_matrix(&me, g, 1.0, &mut mass);
+        }
+        // Round-off level of the axial forces: EA·ε_mach per Gauss point, ×100.
+        let floor = 100.0 * f64::EPSILON * sections.bare.ea.max(sections.patched.ea);
+        Self {
+            mesh,
+            dofs,
+            sections,
+            elements,
+            loads: Vec::new(),
+            gather,
+            fixed_values,
+            bandwidth,
+            mass,
+            damping: None,
+            rayleigh: (0.0, 0.0),
+            floor,
+        }
+    }
+
+    /// Number of free coordinates.
+    pub fn dim(&self) -> usize {
+        self.dofs.len()
+    }
+
+    /// Half-bandwidth of M, K and the Newton matrix.
+    pub fn bandwidth(&self) -> usize {
+        self.bandwidth
+    }
+
+    /// Free coordinates of the straight reference configuration.
+    pub fn reference(&self) -> Vec<f64> {
+        self.dofs.restrict(&self.dofs.reference)
+    }
+
+    /// All coordinates e from the free ones.
+    pub fn expand(&self, q: &[f64]) -> Vec<f64> {
+        self.dofs.expand(q)
+    }
+
+    /// The coordinates of element `i`.
+    pub fn element_coordinates(&self, i: usize, q: &[f64]) -> Vec8 {
+        let g = &self.gather[i];
+        let fv = &self.fixed_values[i];
+        std::array::from_fn(|k| if g[k] == FIXED { fv[k] } else { q[g[k]] })
+    }
+
+    /// The constant mass matrix M (free coordinates).
+    pub fn mass_matrix(&self) -> &BandMatrix {
+        &self.mass
+    }
+
+    /// Rayleigh coefficients (α [1/s], β [s]) in use.
+    pub fn rayleigh(&self) -> (f64, f64) {
+        self.rayleigh
+    }
+
+    /// Sets C = αM + βK₀, K₀ the tangent at the reference configuration (paper §2.1).
+    pub fn set_rayleigh(&mut self, alpha: f64, beta: f64) {
+        self.rayleigh = (alpha, beta);
+        if alpha == 0.0 && beta == 0.0 {
+            self.damping = None;
+            return;
+        }
+        let mut c = self.tangent_stiffness(&self.reference());
+        c.scale(beta);
+        c.add_scaled(alpha, &self.mass);
+        self.damping = Some(c);
+    }
+
+    /// Elastic force F_elastic(q) (free coordinates).
+    pub fn elastic_force(&self, q: &[f64]) -> Vec<f64> {
+        let mut f = vec![0.0; self.dim()];
+        self.assemble(q, &mut f, None);
+        f
+    }
+
+    /// Tangent stiffness K = ∂F_elastic/∂q.
+    pub fn tangent_stiffness(&self, q: &[f64]) -> BandMatrix {
+        let mut k = BandMatrix::zeros(self.dim(), self.bandwidth, self.bandwidth);
+        let mut f = vec![0.0; self.dim()];
+        self.assemble(q, &mut f, Some((1.0, &mut k)));
+        k
+    }
+
+    /// Strain energy U(q) = Σ ½∫EA ε² + EI κ² dx.
+    pub fn strain_energy(&self, q: &[f64]) -> f64 {
+        (0..self.elements.len()).map(|i| self.elements[i].energy(&self.element_coordinates(i, q))).sum()
+    }
+
+    /// Kinetic energy T = ½ vᵀMv.
+    pub fn kinetic_energy(&self, v: &[f64]) -> f64 {
+        let mut mv = vec![0.0; v.len()];
+        self.mass.mul_add(1.0, v, &mut mv);
+        0.5 * mv.iter().zip(v).map(|(a, b)| a * b).sum::<f64>()
+    }
+
+    /// f += F_elastic(q); with `k` = (c_k, K), also K += c_k ∂F_elastic/∂q.
+    pub fn add_elastic_force_tangent(&self, q: &[f64], f: &mut [f64], k: Option<(f64, &mut BandMatrix)>) {
+        self.assemble(q, f, k)
+    }
+
+    fn assemble(&self, q: &[f64], f: &mut [f64], mut k: Option<(f64, &mut BandMatrix)>) {
+        let (mut fe, mut ke) = ([0.0; 8], [[0.0; 8]; 8]);
+        for (i, el) in self.elements.iter().enumerate() {
+            let e = self.element_coordinates(i, q);
+            let g = &self.gather[i];
+            match k.as_mut() {
+                Some((ck, km)) => {
+                    el.force_tangent(&e, &mut fe, Some(&mut ke));
+                    scatter_matrix(&ke, g, *ck, *km);
+                }
+                None => el.force_tangent(&e, &mut fe, None),
+            }
+            for (a, &ga) in g.iter().enumerate() {
+                if ga != FIXED {
+                    f[ga] += fe[a];
+                }
+            }
+        }
+    }
+
+    /// Locates material coordinate X: (element index, local x).
+    fn locate(&self, x: f64) -> (usize, f64) {
+        let els = &self.mesh.elements;
+        let i = els.iter().position(|el| x < el.x0 + el.length).unwrap_or(els.len() - 1);
+        (i, (x - els[i].x0).clamp(0.0, els[i].length))
+    }
+
+    /// Position r(X) of the material point X.
+    pub fn position(&self, q: &[f64], x: f64) -> [f64; 2] {
+        let (i, xl) = self.locate(x);
+        shape::apply(&shape::n(xl, self.elements[i].length), &self.element_coordinates(i, q))
+    }
+
+    /// Slope r_x(X).
+    pub fn slope(&self, q: &[f64], x: f64) -> [f64; 2] {
+        let (i, xl) = self.locate(x);
+        shape::apply(&shape::n_x(xl, self.elements[i].length), &self.element_coordinates(i, q))
+    }
+
+    /// Rotation atan2(z_x, x_x) [rad] of the tangent at X.
+    pub fn rotation(&self, q: &[f64], x: f64) -> f64 {
+        let s = self.slope(q, x);
+        s[1].atan2(s[0])
+    }
+
+    /// Curvature κ(X) of the element's measure.
+    pub fn curvature(&self, q: &[f64], x: f64) -> f64 {
+        let (i, xl) = self.locate(x);
+        self.elements[i].curvature_at(&self.element_coordinates(i, q), xl)
+    }
+
+    /// Length of the beam [m].
+    pub fn length(&self) -> f64 {
+        self.mesh.elements.iter().map(|e| e.length).sum()
+    }
+
+    /// Adds Sᵀ(x) f of element `i` into the free-coordinate vector `out`.
+    fn add_point_force(&self, i: usize, xl: f64, f: [f64; 2], out: &mut [f64]) {
+        let mut fe = [0.0; 8];
+        shape::add_transpose(&shape::n(xl, self.elements[i].length), f, &mut fe);
+        for (a, &ga) in self.gather[i].iter().enumerate() {
+            if ga != FIXED {
+                out[ga] += fe[a];
+            }
+        }
+    }
+
+    /// Generalised force of a dead point force f = (f_x, f_z) [N] at material
+    /// point X: Sᵀ(X) f (paper Eq. 5).
+    pub fn point_load(&self, x: f64, f: [f64; 2]) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        let (i, xl) = self.locate(x);
+        self.add_point_force(i, xl, f, &mut out);
+        out
+    }
+
+    /// Generalised force of a dead tip force f [N].
+    pub fn tip_load(&self, f: [f64; 2]) -> Vec<f64> {
+        let mut out = vec![0.0; self.dim()];
+        let i = self.elements.len() - 1;
+        self.add_point_force(i, self.elements[i].length, f, &mut out);
+        out
+    }
+
+    /// Generalised force of a dead force of total `total` = (F_x, F_z) [N]
+    /// distributed uniformly per unit reference length over the beam:
+    /// Σ∫Sᵀ f dx, f = total/L (consistent; 3 Gauss points are exact for cubics).
+    /// The paper's start-up excitation: (0, 9.3e-2 N) (§3.2).
+    pub fn distributed_load(&self, total: [f64; 2]) -> Vec<f64> {
+        let length = self.length();
+        let per = [total[0] / length, total[1] / length];
+        let mut out = vec![0.0; self.dim()];
+        let (gx, gw) = super::element::gauss_legendre(3);
+        for (i, el) in self.elements.iter().enumerate() {
+            let half = 0.5 * el.length;
+            for (x, w) in gx.iter().zip(gw) {
+                let xl = half * (1.0 + x);
+                self.add_point_force(i, xl, [w * half * per[0], w * half * per[1]], &mut out);
+            }
+        }
+        out
+    }
+
+    /// Adds a constant generalised load, active on `window` = [start, end) or always.
+    pub fn add_load(&mut self, force: Vec<f64>, window: Option<(f64, f64)>) {
+        assert_eq!(force.len(), self.dim(), "beam::model: load has the wrong size");
+        self.loads.push(BeamLoad { force, window });
+    }
+
+    /// Sum of the loads active at t.
+    pub fn external_force(&self, t: f64, out: &mut [f64]) {
+        out.fill(0.0);
+        for l in self.loads.iter().filter(|l| l.is_active(t)) {
+            for (o, f) in out.iter_mut().zip(&l.force) {
+                *o += f;
+            }
+        }
+    }
+}
+
+/// K += s · Kₑ on the free rows/columns of the gather map.
+fn scatter_matrix(ke: &Mat8, g: &[usize; 8], s: f64, k: &mut BandMatrix) {
+    for a in 0..8 {
+        if g[a] == FIXED {
+            continue;
+        }
+        for b in 0..8 {
+            if g[b] != FIXED {
+                k.add(g[a], g[b], s * ke[a][b]);
+            }
+        }
+    }
+}
+
+impl SecondOrderSystem for BeamModel {
+    type Matrix = BandMatrix;
+
+    fn dim(&self) -> usize {
+        self.dofs.len()
+    }
+
+    fn new_matrix(&self) -> BandMatrix {
+        BandMatrix::zeros(self.dim(), self.bandwidth, self.bandwidth)
+    }
+
+    fn mass_times(&self, a: &[f64], out: &mut [f64]) {
+        out.fill(0.0);
+        self.mass.mul_add(1.0, a, out);
+    }
+
+    fn forces(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        f_int: &mut [f64],
+        f_ext: &mut [f64],
+        tangent: Option<(TangentCoefficients, &mut BandMatrix)>,
+    ) {
+        f_int.fill(0.0);
+        match tangent {
+            Some((c, m)) => {
+                self.assemble(q, f_int, Some((c.stiffness, &mut *m)));
+                m.add_scaled(c.mass, &self.mass);
+                if let Some(cd) = &self.damping {
+                    m.add_scaled(c.damping, cd);
+                }
+            }
+            None => self.assemble(q, f_int, None),
+        }
+        if let Some(cd) = &self.damping {
+            cd.mul_add(1.0, v, f_int);
+        }
+        self.external_force(t, f_ext);
+    }
+
+    fn force_floor(&self) -> f64 {
+        self.floor
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cantilever(elements: usize) -> BeamModel {
+        let beam = BeamConfig { elements, ..BeamConfig::paper_default() };
+        let patch = PatchConfig { length: 0.0, ..PatchConfig::paper_default() };
+        BeamModel::new(&beam, &patch)
+    }
+
+    /// A strongly deformed state: the reference bent into a ~1 rad arc with 1 %
+    /// stretch and a wiggle.
+    fn deformed(m: &BeamModel) -> Vec<f64> {
+        let mut e = m.dofs.reference.clone();
+        for n in &m.mesh.nodes {
+            let th = 1.0 * n.x / m.length();
+            let s = 1.0 + 0.01 * (7.0 * n.x / m.length()).sin();
+            let r = m.length();
+            e[n.position] = r * th.sin() * 0.9 + 0.001 * (3.0 * th).cos();
+            e[n.position + 1] = r * (1.0 - th.cos());
+            e[n.slope_left] = s * th.cos();
+            e[n.slope_left + 1] = s * th.sin();
+        }
+        m.dofs.restrict(&e)
+    }
+
+    #[test]
+    fn assembled_force_and_tangent_match_finite_differences() {
+        for form in [Curvature::Paper, Curvature::Exact] {
+            let beam = BeamConfig { elements: 5, curvature: form, ..BeamConfig::paper_default() };
+            let m = BeamModel::new(&beam, &PatchConfig::paper_default());
+            let q = deformed(&m);
+            let f = m.elastic_force(&q);
+            let k = m.tangent_stiffness(&q).to_dense();
+            let (fmax, kmax) = (f.iter().fold(0.0f64, |a, v| a.max(v.abs())), k.amax());
+            for j in 0..m.dim() {
+                let h = 1e-7;
+                let (mut qp, mut qm) = (q.clone(), q.clone());
+                qp[j] += h;
+                qm[j] -= h;
+                let fd_u = (m.strain_energy(&qp) - m.strain_energy(&qm)) / (2.0 * h);
+                assert!((fd_u - f[j]).abs() < 1e-6 * fmax, "beam::model ({form:?}): F[{j}] vs dU/dq");
+                let (fp, fm) = (m.elastic_force(&qp), m.elastic_force(&qm));
+                for i in 0..m.dim() {
+                    let fd = (fp[i] - fm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - k[(i, j)]).abs() < 1e-6 * kmax,
+                        "beam::model ({form:?}): K[{i}][{j}] vs FD"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn reference_is_equilibrium_and_mass_is_total_mass() {
+        let m = cantilever(13);
+        let q = m.reference();
+        let fmax = m.elastic_force(&q).iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(fmax < m.force_floor(), "beam::model: reference not stress-free: |F| = {fmax:e}");
+        // Rigid z-translation of the free coordinates (the root is fixed, so only
+        // the free part): uᵀMu = total mass minus the root node's share. Check
+        // instead with the full element sum: Σ eᵀMₑe for a z-translation = ρA L.
+        let total: f64 = m
+            .elements
+            .iter()
+            .map(|el| {
+                let mi = el.mass_integrals();
+                mi[0][0] + mi[0][2] + mi[2][0] + mi[2][2]
+            })
+            .sum();
+        assert!((total - 0.021 * 0.13).abs() < 1e-15, "beam::model: total mass {total}");
+    }
+
+    #[test]
+    fn distributed_and_tip_loads_sum_to_the_force() {
+        let beam =
+            BeamConfig { tip: EndCondition::Free, root: EndCondition::Free, ..BeamConfig::paper_default() };
+        let m = BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() });
+        let g = m.distributed_load([0.0, 9.3e-2]);
+        // Virtual rigid z-translation: δW = Σ g_z at position slots = 9.3e-2 N.
+        let sum_z: f64 = m.mesh.nodes.iter().map(|n| g[m.dofs.free_index[n.position + 1].unwrap()]).sum();
+        assert!((sum_z - 9.3e-2).abs() < 1e-15, "beam::model: distributed load total {sum_z}");
+        // Virtual rigid rotation about the root (δr = (−z, x)θ, δr_x = (0, 1)θ at
+        // the reference): moment of a uniform load = F L / 2.
+        let e0 = &m.dofs.reference;
+        let mut moment = 0.0;
+        for n in &m.mesh.nodes {
+            moment += g[m.dofs.free_index[n.position + 1].unwrap()] * e0[n.position];
+            moment += g[m.dofs.free_index[n.slope_left + 1].unwrap()];
+        }
+        assert!(
+            (moment - 9.3e-2 * 0.13 / 2.0).abs() < 1e-15,
+            "beam::model: distributed load moment {moment}"
+        );
+        let t = m.tip_load([0.1, -0.2]);
+        let last = m.mesh.nodes.last().unwrap();
+        assert_eq!(t[m.dofs.free_index[last.position].unwrap()], 0.1);
+        assert_eq!(t[m.dofs.free_index[last.position + 1].unwrap()], -0.2);
+        assert_eq!(t.iter().filter(|v| **v != 0.0).count(), 2);
+    }
+}
