@@ -70,15 +70,15 @@ impl HarvesterConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BeamConfig {
-    /// Length L [m] along the flow (the aerodynamic chord). Table 2: 0.13 m.
+    /// Length L \[m\] along the flow (the aerodynamic chord). Table 2: 0.13 m.
     pub length: f64,
-    /// Width b [m] across the flow (the aerodynamic span). Table 2: 0.06 m.
+    /// Width b \[m\] across the flow (the aerodynamic span). Table 2: 0.06 m.
     pub width: f64,
-    /// Thickness h [m]. Table 2: 2.5e-4 m.
+    /// Thickness h \[m\]. Table 2: 2.5e-4 m.
     pub thickness: f64,
-    /// Density ρ [kg/m³]. Table 2: 1400 kg/m³ (PET).
+    /// Density ρ \[kg/m³\]. Table 2: 1400 kg/m³ (PET).
     pub density: f64,
-    /// Young's modulus E [Pa]. Table 2: 5.4 GPa (PET).
+    /// Young's modulus E \[Pa\]. Table 2: 5.4 GPa (PET).
     pub youngs_modulus: f64,
     /// Number of ANCF elements [-]. Table 2/3: 13.
     pub elements: usize,
@@ -92,6 +92,10 @@ pub struct BeamConfig {
     /// ½∫EA ε² dx. Fewer than the 5 of exact integration relieve membrane locking
     /// (see `beam::element`).
     pub axial_gauss_points: usize,
+    /// Axial stabilisation c [-]: the axial rule is (1 − s)·Gauss + s·midpoint with
+    /// s = c·EI/(EA l²). With 2 axial points, it removes the rule's zero-energy
+    /// axial mode at negligible locking (see `beam::element`). 0: none.
+    pub axial_stabilisation: f64,
     /// Gauss points per element (per section segment) for the bending energy
     /// ½∫EI κ² dx.
     pub bending_gauss_points: usize,
@@ -116,7 +120,8 @@ impl BeamConfig {
             root: EndCondition::Clamped,
             tip: EndCondition::Free,
             curvature: Curvature::Paper,
-            axial_gauss_points: 3,
+            axial_gauss_points: 2,
+            axial_stabilisation: 1.0,
             bending_gauss_points: 4,
         }
     }
@@ -150,19 +155,19 @@ pub enum Curvature {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PatchConfig {
-    /// Length l_p [m] along the beam. Table 2: 0.05 m. Zero gives the bare beam.
+    /// Length l_p \[m\] along the beam. Table 2: 0.05 m. Zero gives the bare beam.
     pub length: f64,
-    /// Distance [m] of the patch's start from the root. The paper: 0 (at the root).
+    /// Distance \[m\] of the patch's start from the root. The paper: 0 (at the root).
     pub offset: f64,
-    /// Width w_p [m]. Table 2: 0.016 m.
+    /// Width w_p \[m\]. Table 2: 0.016 m.
     pub width: f64,
-    /// PVDF thickness h_p [m]. Table 2: 1.1e-4 m.
+    /// PVDF thickness h_p \[m\]. Table 2: 1.1e-4 m.
     pub pvdf_thickness: f64,
-    /// PVDF density [kg/m³]. Table 2: 1780 kg/m³.
+    /// PVDF density \[kg/m³\]. Table 2: 1780 kg/m³.
     pub pvdf_density: f64,
-    /// PVDF constant-charge Young's modulus c^D [Pa]. Table 2: 3.0 GPa.
+    /// PVDF constant-charge Young's modulus c^D \[Pa\]. Table 2: 3.0 GPa.
     pub pvdf_youngs_modulus: f64,
-    /// Thickness [m] of the PET carrier film of the patch. Table 2: 1.5e-4 m. Its
+    /// Thickness \[m\] of the PET carrier film of the patch. Table 2: 1.5e-4 m. Its
     /// density and modulus are the beam's (PET).
     pub carrier_thickness: f64,
 }
@@ -192,7 +197,7 @@ impl PatchConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PiezoConfig {
-    /// Piezoelectric constant b_p [V/m] (h31 = e31/ε^S).
+    /// Piezoelectric constant b_p \[V/m\] (h31 = e31/ε^S).
     ///
     /// Table 2 prints 8e11 V/m. With c^D = 3 GPa and ε^S = 1.14e-10 F/m that gives
     /// a coupling factor k² = b_p² ε^S / c^D ≈ 2.4e4, impossible (k² < 1 for any
@@ -200,7 +205,7 @@ pub struct PiezoConfig {
     /// k31 ≈ 0.12 and h31 ≈ g31·Y ≈ 2–7e8 V/m: the printed exponent is taken as a
     /// typo, and the default is 8e8 V/m (VALIDATION-DATA.md, "Piezoelectric patch").
     pub constant: f64,
-    /// Constant-strain permittivity ε^S [F/m]. Table 2: 1.14e-10 F/m (ε_r ≈ 12.9).
+    /// Constant-strain permittivity ε^S \[F/m\]. Table 2: 1.14e-10 F/m (ε_r ≈ 12.9).
     pub permittivity: f64,
 }
 
@@ -222,9 +227,9 @@ impl PiezoConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CircuitConfig {
-    /// Load resistance R [Ω]. Table 2: 1 MΩ. (An FMU input at run time.)
+    /// Load resistance R \[Ω\]. Table 2: 1 MΩ. (An FMU input at run time.)
     pub load_resistance: f64,
-    /// Internal (leakage) resistance r [Ω] of the patch. Table 2: 400 MΩ.
+    /// Internal (leakage) resistance r \[Ω\] of the patch. Table 2: 400 MΩ.
     pub internal_resistance: f64,
 }
 
@@ -245,11 +250,11 @@ impl CircuitConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DampingConfig {
-    /// α [1/s] and β [s] given directly. Table 2/3: α = 4.5 1/s, β = 1.3e-4 s.
+    /// α \[1/s\] and β \[s\] given directly. Table 2/3: α = 4.5 1/s, β = 1.3e-4 s.
     Rayleigh {
-        /// Mass-proportional coefficient α [1/s].
+        /// Mass-proportional coefficient α \[1/s\].
         alpha: f64,
-        /// Stiffness-proportional coefficient β [s].
+        /// Stiffness-proportional coefficient β \[s\].
         beta: f64,
     },
     /// α, β from equal damping ratios ζ₁ = ζ₂ = ζ of the first two modes (Eq. 14).
@@ -276,9 +281,9 @@ impl DampingConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FluidConfig {
-    /// Air density ρ_f [kg/m³]. Table 3: 1.2 kg/m³. Zero gives the beam in vacuum.
+    /// Air density ρ_f \[kg/m³\]. Table 3: 1.2 kg/m³. Zero gives the beam in vacuum.
     pub density: f64,
-    /// Flow speed U [m/s] along +x at t = 0 (an FMU input at run time). The paper
+    /// Flow speed U \[m/s\] along +x at t = 0 (an FMU input at run time). The paper
     /// sweeps it (Fig. 9); the default is a speed at which the harvester flutters.
     pub flow_speed: f64,
 }
@@ -316,7 +321,7 @@ pub struct AeroConfig {
     pub panels_spanwise: usize,
     /// Spanwise spacing of the panel edges. The paper: uniform.
     pub spanwise_spacing: SpanwiseSpacing,
-    /// Total wake length [m] behind the trailing edge. Table 3: 0.13 × 1.5 m.
+    /// Total wake length \[m\] behind the trailing edge. Table 3: 0.13 × 1.5 m.
     pub wake_length: f64,
     /// Vortex core radius of the Biot–Savart kernel, as a fraction [-] of the
     /// chordwise panel length.
@@ -353,7 +358,7 @@ impl AeroConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverConfig {
-    /// Internal time step Δt [s]. Table 3: 1e-4 s. Independent of the FMI
+    /// Internal time step Δt \[s\]. Table 3: 1e-4 s. Independent of the FMI
     /// communication step.
     pub time_step: f64,
     /// Spectral radius at infinity ρ∞ [-] of the generalised-α scheme (1: no
@@ -394,9 +399,9 @@ impl SolverConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExcitationConfig {
-    /// Total force [N]. Paper §3.2: 9.3e-2 N.
+    /// Total force \[N\]. Paper §3.2: 9.3e-2 N.
     pub force: f64,
-    /// Duration [s]. Paper §3.2: 0.1 s.
+    /// Duration \[s\]. Paper §3.2: 0.1 s.
     pub duration: f64,
 }
 
@@ -418,7 +423,7 @@ impl ExcitationConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
-    /// Initial static deflection [m] of the tip in +z, released at rest. The paper's
+    /// Initial static deflection \[m\] of the tip in +z, released at rest. The paper's
     /// free-vibration test (Fig. 8): 0.04 m; its flutter runs start straight (0).
     pub tip_deflection: f64,
 }

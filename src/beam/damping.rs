@@ -6,7 +6,8 @@
 //! the Cholesky factor M = LLᵀ it becomes the standard problem (L⁻¹K₀L⁻ᵀ)y = ω²y,
 //! φ = L⁻ᵀy (mass-normalised: φᵀMφ = 1).
 //!
-//! Rayleigh damping C = αM + βK₀ gives mode i the ratio ζᵢ = α/(2ωᵢ) + βωᵢ/2. Equal
+//! Rayleigh damping C = αM + βK₀ (K₀ restricted to its bending part, see
+//! [`BeamModel::set_rayleigh`]) gives bending mode i the ratio ζᵢ = α/(2ωᵢ) + βωᵢ/2. Equal
 //! ratios ζ₁, ζ₂ on the first two modes give Eq. 14:
 //! α = 2ω₁ω₂(ζ₁ω₂ − ζ₂ω₁)/(ω₂² − ω₁²), β = 2(ζ₂ω₂ − ζ₁ω₁)/(ω₂² − ω₁²).
 //!
@@ -31,7 +32,7 @@ pub struct Modes {
 }
 
 impl Modes {
-    /// Frequencies f = ω/2π [Hz].
+    /// Frequencies f = ω/2π \[Hz\].
     pub fn frequencies_hz(&self) -> Vec<f64> {
         self.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
     }

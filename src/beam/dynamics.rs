@@ -44,6 +44,9 @@
 //!   mechanical systems", Multibody Syst. Dyn. 18 (2007) 185–202 (forces at the
 //!   intermediate state; singular M).
 
+// Index loops mirror the Newmark / generalised-α formulas component-wise.
+#![allow(clippy::needless_range_loop)]
+
 use serde::{Deserialize, Serialize};
 
 use super::linalg::{MatrixAdd, SingularMatrix, SystemMatrix};
@@ -171,7 +174,7 @@ impl ExternalLoad for [f64] {
 /// the integration bit-identically.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct State {
-    /// Time t [s].
+    /// Time t \[s\].
     pub t: f64,
     /// Coordinates q.
     pub q: Vec<f64>,
@@ -347,8 +350,15 @@ impl GeneralizedAlpha {
         }
     }
 
-    /// One step of size h from `state` (not modified), predicted with constant
-    /// acceleration (a_{n+1} = aₙ).
+    /// One step of size h from `state` (not modified), predicted with
+    /// q_{n+1} = qₙ + h vₙ, i.e. a_{n+1} = −((½ − β)/β) aₙ.
+    ///
+    /// Not the constant-acceleration predictor a_{n+1} = aₙ: with little numerical
+    /// dissipation the stiff axial modes (ωh ~ 40 at Δt = 1e-4 s) keep a small,
+    /// step-to-step alternating motion whose accelerations are huge; repeating them
+    /// displaces the predictor by βh²·2aₙ, far outside Newton's convergence region
+    /// (measured: Newton diverged after 0.23 s of the large-amplitude free vibration
+    /// at ρ∞ = 1). The displacement predictor is off by O(h²a) in q for every mode.
     pub fn trial_step<S: SecondOrderSystem>(
         &self,
         system: &S,
@@ -356,7 +366,9 @@ impl GeneralizedAlpha {
         h: f64,
         ws: &mut Workspace<S::Matrix>,
     ) -> Result<Trial, StepError> {
-        self.trial_step_from(system, state, h, state.a.clone(), ws)
+        let c = -(0.5 - self.beta) / self.beta;
+        let guess = state.a.iter().map(|a| c * a).collect();
+        self.trial_step_from(system, state, h, guess, ws)
     }
 
     /// One step of size h from `state` (not modified), starting Newton at

@@ -24,8 +24,24 @@
 //! cubic element unable to bend without spurious stretching at large rotation (thin
 //! beam / membrane locking, Gerstmayr & Irschik 2008): the bending response stiffens
 //! by a factor that grows with (l/h)². Fewer axial points relax the spurious
-//! constraint; the validation test `elastica_quadrature_and_locking` measures it and
-//! justifies the default (3 axial points, 4 bending points).
+//! constraint. The default is 2 axial points (stabilised, below) and 4 bending
+//! points.
+//!
+//! Measured (validation test `elastica_quadrature_and_locking`, 13 and 4
+//! elements, k = PL²/EI up to 10): 3–5 axial points lock (tip errors ~1e-3 with 13
+//! elements, 2–4 % with 4), 2 points do not (~4e-5 and ~3e-3). But the 2-point rule
+//! has one zero-energy axial mode per element (u' ∝ the Legendre P₂ that vanishes at
+//! both Gauss points: positions fixed, equal end slopes x_x). A clamped end
+//! suppresses it; on a chain with no prescribed slope (pinned–pinned, free ends,
+//! or the part of a chain beyond a hinge) it is a global zero-energy mode and the
+//! tangent is singular. Remedy, in the spirit of hourglass control: the axial rule
+//! is (1 − s)·(2-point Gauss) + s·(midpoint), s = c·EI/(EA l²), i.e. a stabilising
+//! stiffness of the order of c times the bending stiffness, far below the axial
+//! one, so it does not bring the locking back. Default c = 1 (s ≈ 5e-5 for the
+//! paper's beam with 13 elements): the pinned–pinned modes are then Euler–Bernoulli's
+//! (13.17, 52.70 Hz) with no spurious mode below them even with 4 elements (with
+//! c = 0.1 it sits at 49 Hz there), and the 13-element elastica error at k = 10 is
+//! 1.5e-4 (3.4e-5 unstabilised; 9.6e-4 with 3 points).
 //!
 //! Sections may vary along the element (a patch edge inside it): the element is
 //! split at the jumps and each piece gets its own Gauss points, so piecewise-constant
@@ -58,7 +74,7 @@ pub fn gauss_legendre(n: usize) -> (&'static [f64], &'static [f64]) {
     const X2: [f64; 2] = [-0.577_350_269_189_625_8, 0.577_350_269_189_625_8];
     const W2: [f64; 2] = [1.0, 1.0];
     const X3: [f64; 3] = [-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4];
-    const W3: [f64; 3] = [0.555_555_555_555_555_6, 0.888_888_888_888_888_9, 0.555_555_555_555_555_6];
+    const W3: [f64; 3] = [5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0];
     const X4: [f64; 4] = [
         -0.861_136_311_594_052_6,
         -0.339_981_043_584_856_3,
@@ -72,7 +88,7 @@ pub fn gauss_legendre(n: usize) -> (&'static [f64], &'static [f64]) {
     const W5: [f64; 5] = [
         0.236_926_885_056_189_1,
         0.478_628_670_499_366_5,
-        0.568_888_888_888_888_9,
+        128.0 / 225.0,
         0.478_628_670_499_366_5,
         0.236_926_885_056_189_1,
     ];
@@ -139,9 +155,9 @@ fn split_rule(l: f64, breaks: &[f64], n: usize) -> Vec<(f64, f64)> {
 /// folded into the weights).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CableElement {
-    /// Reference (undeformed) length l [m].
+    /// Reference (undeformed) length l \[m\].
     pub length: f64,
-    /// Material coordinate [m] of the element's first node.
+    /// Material coordinate \[m\] of the element's first node.
     pub x0: f64,
     /// Curvature measure.
     pub curvature: Curvature,
@@ -153,19 +169,31 @@ pub struct CableElement {
 
 impl CableElement {
     /// The element on [x0, x0 + l] of the section field, with `axial_points` and
-    /// `bending_points` Gauss points per section piece. The mass matrix is integrated
-    /// exactly (4 points per piece).
+    /// `bending_points` Gauss points per section piece and the axial stabilisation
+    /// c (midpoint weight s = c·EI/(EA l²); 0 for none). The mass matrix is
+    /// integrated exactly (4 points per piece).
     pub fn new(
         x0: f64,
         l: f64,
         sections: &SectionField,
         curvature: Curvature,
         axial_points: usize,
+        axial_stabilisation: f64,
         bending_points: usize,
     ) -> Self {
         let breaks: Vec<f64> = sections.breaks_in(x0, x0 + l).into_iter().map(|x| x - x0).collect();
         // The section of a piece is taken at its Gauss point: pieces never straddle a jump.
-        let axial = split_rule(l, &breaks, axial_points)
+        let mut axial_rule = split_rule(l, &breaks, axial_points);
+        if axial_stabilisation > 0.0 {
+            // (1 − s)·Gauss + s·midpoint per piece, s = c·EI/(EA l²) (module docs).
+            let sec = |x: f64| sections.at(x0 + x);
+            let s_at = |x: f64| axial_stabilisation * sec(x).ei / (sec(x).ea * l * l);
+            for p in &mut axial_rule {
+                p.1 *= 1.0 - s_at(p.0);
+            }
+            axial_rule.extend(split_rule(l, &breaks, 1).into_iter().map(|(x, w)| (x, s_at(x) * w)));
+        }
+        let axial = axial_rule
             .into_iter()
             .map(|(x, w)| AxialPoint { n_x: shape::n_x(x, l), w_ea: w * sections.at(x0 + x).ea })
             .collect();
@@ -236,11 +264,26 @@ impl CableElement {
     /// Elastic force F = ∂U/∂e, written into `f`; with `k` given, also the tangent
     /// K = ∂F/∂e (both overwritten).
     pub fn force_tangent(&self, e: &Vec8, f: &mut Vec8, k: Option<&mut Mat8>) {
+        self.force_tangent_parts(e, f, k, true, true)
+    }
+
+    /// The force and tangent of the axial part, the bending part, or both (the
+    /// bending part alone is the "bending-related stiffness" of Rayleigh damping).
+    pub fn force_tangent_parts(
+        &self,
+        e: &Vec8,
+        f: &mut Vec8,
+        k: Option<&mut Mat8>,
+        axial: bool,
+        bending: bool,
+    ) {
         let e = &relative(e);
+        let axial_points: &[AxialPoint] = if axial { &self.axial } else { &[] };
+        let bending_points: &[BendingPoint] = if bending { &self.bending } else { &[] };
         *f = [0.0; 8];
         match k {
             None => {
-                for p in &self.axial {
+                for p in axial_points {
                     let a = shape::apply(&p.n_x, e);
                     let s = p.w_ea * 0.5 * (a[0] * a[0] + a[1] * a[1] - 1.0);
                     for i in 0..4 {
@@ -248,7 +291,7 @@ impl CableElement {
                         f[2 * i + 1] += s * p.n_x[i] * a[1];
                     }
                 }
-                for p in &self.bending {
+                for p in bending_points {
                     let a = shape::apply(&p.n_x, e);
                     let b = shape::apply(&p.n_xx, e);
                     let (kap, ga, gb) = curvature_gradient(self.curvature, a, b);
@@ -261,7 +304,7 @@ impl CableElement {
             }
             Some(km) => {
                 *km = [[0.0; 8]; 8];
-                for p in &self.axial {
+                for p in axial_points {
                     let a = shape::apply(&p.n_x, e);
                     let eps = 0.5 * (a[0] * a[0] + a[1] * a[1] - 1.0);
                     let s = p.w_ea * eps;
@@ -279,7 +322,7 @@ impl CableElement {
                         }
                     }
                 }
-                for p in &self.bending {
+                for p in bending_points {
                     let a = shape::apply(&p.n_x, e);
                     let b = shape::apply(&p.n_xx, e);
                     let h = curvature_hessian(self.curvature, a, b);
@@ -465,7 +508,7 @@ mod tests {
     }
 
     fn element(form: Curvature, axial: usize, bending: usize) -> CableElement {
-        CableElement::new(0.0, 0.01, &section(), form, axial, bending)
+        CableElement::new(0.0, 0.01, &section(), form, axial, 0.0, bending)
     }
 
     #[test]
@@ -600,7 +643,7 @@ mod tests {
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig { length: 0.004, ..PatchConfig::paper_default() };
         let f = SectionField::new(&beam, &patch);
-        let el = CableElement::new(0.0, 0.01, &f, Curvature::Paper, 3, 4);
+        let el = CableElement::new(0.0, 0.01, &f, Curvature::Paper, 3, 0.0, 4);
         let m = el.mass_integrals();
         // ∫ρA (N₁ + N₃)² dx = ∫ρA dx.
         let total = m[0][0] + m[0][2] + m[2][0] + m[2][2];

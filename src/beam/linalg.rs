@@ -15,6 +15,9 @@
 //! - G. H. Golub, C. F. Van Loan, *Matrix Computations*, 4th ed., §4.3 (band LU
 //!   without pivoting), §3.2 (LU).
 
+// Index loops mirror the band-storage formulas (j + kl − i offsets).
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::{DMatrix, DVector};
 
 /// The linear system could not be factorised.
@@ -149,7 +152,7 @@ impl SystemMatrix for BandMatrix {
         let tiny = 1e-14 * scale.max(f64::MIN_POSITIVE);
         for k in 0..n {
             let pivot = self.data[k * w + kl];
-            if !(pivot.abs() > tiny) {
+            if pivot.abs() <= tiny || pivot.is_nan() {
                 return Err(SingularMatrix { row: k });
             }
             let inv = 1.0 / pivot;
@@ -230,7 +233,7 @@ impl SystemMatrix for DenseMatrix {
         let lu = self.a.clone().lu();
         let u = lu.u();
         let scale = u.diagonal().amax().max(f64::MIN_POSITIVE);
-        if let Some(row) = (0..u.nrows()).find(|&i| !(u[(i, i)].abs() > 1e-14 * scale)) {
+        if let Some(row) = (0..u.nrows()).find(|&i| u[(i, i)].abs() <= 1e-14 * scale || u[(i, i)].is_nan()) {
             return Err(SingularMatrix { row });
         }
         self.lu = Some(lu);

@@ -28,7 +28,7 @@ use super::shape::{ELEMENT_DOFS, NODE_DOFS};
 /// A node: its material coordinate and its coordinate slots.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MeshNode {
-    /// Material (reference) coordinate X [m] along the beam.
+    /// Material (reference) coordinate X \[m\] along the beam.
     pub x: f64,
     /// Index in e of the node's x (z follows).
     pub position: usize,
@@ -42,9 +42,9 @@ pub struct MeshNode {
 /// An element of the mesh: its extent and where its 8 coordinates live in e.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MeshElement {
-    /// Material coordinate [m] of the first node.
+    /// Material coordinate \[m\] of the first node.
     pub x0: f64,
-    /// Reference length l [m].
+    /// Reference length l \[m\].
     pub length: f64,
     /// Global indices of the element coordinates [r(0), r_x(0), r(l), r_x(l)].
     pub dofs: [usize; ELEMENT_DOFS],

@@ -30,7 +30,7 @@ const FIXED: usize = usize::MAX;
 pub struct BeamLoad {
     /// Generalised force in the free coordinates.
     pub force: Vec<f64>,
-    /// Active time window [start, end) [s]; `None`: always.
+    /// Active time window [start, end) \[s\]; `None`: always.
     pub window: Option<(f64, f64)>,
 }
 
@@ -48,6 +48,8 @@ pub struct Discretisation {
     pub curvature: Curvature,
     /// Gauss points per piece for the axial energy.
     pub axial_gauss_points: usize,
+    /// Axial stabilisation c [-] (midpoint weight s = c·EI/(EA l²)).
+    pub axial_stabilisation: f64,
     /// Gauss points per piece for the bending energy.
     pub bending_gauss_points: usize,
 }
@@ -58,6 +60,7 @@ impl Discretisation {
         Self {
             curvature: beam.curvature,
             axial_gauss_points: beam.axial_gauss_points,
+            axial_stabilisation: beam.axial_stabilisation,
             bending_gauss_points: beam.bending_gauss_points,
         }
     }
@@ -133,6 +136,7 @@ impl BeamModel {
                     &sections,
                     disc.curvature,
                     disc.axial_gauss_points,
+                    disc.axial_stabilisation,
                     disc.bending_gauss_points,
                 )
             })
@@ -197,22 +201,45 @@ impl BeamModel {
         &self.mass
     }
 
-    /// Rayleigh coefficients (α [1/s], β [s]) in use.
+    /// Rayleigh coefficients (α \[1/s\], β \[s\]) in use.
     pub fn rayleigh(&self) -> (f64, f64) {
         self.rayleigh
     }
 
-    /// Sets C = αM + βK₀, K₀ the tangent at the reference configuration (paper §2.1).
+    /// Sets C = αM + βK₀ᵇ, K₀ᵇ the bending part of the tangent at the straight
+    /// reference configuration (paper §3: "the bending-related stiffness matrix K
+    /// \[is\] constant in ANCF when the extensional deformation \[is\] small").
+    ///
+    /// At the reference the axial and bending parts of K₀ decouple (x- and
+    /// z-coordinates), so K₀ᵇφ = K₀φ for every bending mode and Eq. 14 gives the
+    /// bending modes exactly the requested ratios. The full K₀ is not used: its
+    /// axial block, applied to the linearised axial strain rate u̇' (which is not
+    /// zero in inextensible bending, where u̇' = −w'ẇ'), damps the foreshortening of
+    /// a bending beam with the axial stiffness, a spurious damping growing with the
+    /// amplitude squared (measured: with β = 1e-4 s and a 1 mm tip amplitude, mode 1
+    /// decayed to 0.70 in two periods instead of 0.98).
     pub fn set_rayleigh(&mut self, alpha: f64, beta: f64) {
         self.rayleigh = (alpha, beta);
         if alpha == 0.0 && beta == 0.0 {
             self.damping = None;
             return;
         }
-        let mut c = self.tangent_stiffness(&self.reference());
+        let mut c = self.bending_stiffness_reference();
         c.scale(beta);
         c.add_scaled(alpha, &self.mass);
         self.damping = Some(c);
+    }
+
+    /// The bending part K₀ᵇ of the tangent at the reference configuration.
+    pub fn bending_stiffness_reference(&self) -> BandMatrix {
+        let q = self.reference();
+        let mut k = BandMatrix::zeros(self.dim(), self.bandwidth, self.bandwidth);
+        let (mut fe, mut ke) = ([0.0; 8], [[0.0; 8]; 8]);
+        for (i, el) in self.elements.iter().enumerate() {
+            el.force_tangent_parts(&self.element_coordinates(i, &q), &mut fe, Some(&mut ke), false, true);
+            scatter_matrix(&ke, &self.gather[i], 1.0, &mut k);
+        }
+        k
     }
 
     /// Elastic force F_elastic(q) (free coordinates).
@@ -255,7 +282,7 @@ impl BeamModel {
             match k.as_mut() {
                 Some((ck, km)) => {
                     el.force_tangent(&e, &mut fe, Some(&mut ke));
-                    scatter_matrix(&ke, g, *ck, *km);
+                    scatter_matrix(&ke, g, *ck, km);
                 }
                 None => el.force_tangent(&e, &mut fe, None),
             }
@@ -286,7 +313,7 @@ impl BeamModel {
         shape::apply(&shape::n_x(xl, self.elements[i].length), &self.element_coordinates(i, q))
     }
 
-    /// Rotation atan2(z_x, x_x) [rad] of the tangent at X.
+    /// Rotation atan2(z_x, x_x) \[rad\] of the tangent at X.
     pub fn rotation(&self, q: &[f64], x: f64) -> f64 {
         let s = self.slope(q, x);
         s[1].atan2(s[0])
@@ -298,7 +325,7 @@ impl BeamModel {
         self.elements[i].curvature_at(&self.element_coordinates(i, q), xl)
     }
 
-    /// Length of the beam [m].
+    /// Length of the beam \[m\].
     pub fn length(&self) -> f64 {
         self.mesh.elements.iter().map(|e| e.length).sum()
     }
@@ -314,7 +341,7 @@ impl BeamModel {
         }
     }
 
-    /// Generalised force of a dead point force f = (f_x, f_z) [N] at material
+    /// Generalised force of a dead point force f = (f_x, f_z) \[N\] at material
     /// point X: Sᵀ(X) f (paper Eq. 5).
     pub fn point_load(&self, x: f64, f: [f64; 2]) -> Vec<f64> {
         let mut out = vec![0.0; self.dim()];
@@ -323,7 +350,7 @@ impl BeamModel {
         out
     }
 
-    /// Generalised force of a dead tip force f [N].
+    /// Generalised force of a dead tip force f \[N\].
     pub fn tip_load(&self, f: [f64; 2]) -> Vec<f64> {
         let mut out = vec![0.0; self.dim()];
         let i = self.elements.len() - 1;
@@ -331,7 +358,7 @@ impl BeamModel {
         out
     }
 
-    /// Generalised force of a dead force of total `total` = (F_x, F_z) [N]
+    /// Generalised force of a dead force of total `total` = (F_x, F_z) \[N\]
     /// distributed uniformly per unit reference length over the beam:
     /// Σ∫Sᵀ f dx, f = total/L (consistent; 3 Gauss points are exact for cubics).
     /// The paper's start-up excitation: (0, 9.3e-2 N) (§3.2).

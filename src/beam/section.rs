@@ -37,13 +37,13 @@ use crate::config::{BeamConfig, PatchConfig};
 /// One layer of a laminated section.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Layer {
-    /// Thickness h [m].
+    /// Thickness h \[m\].
     pub thickness: f64,
-    /// Width b [m].
+    /// Width b \[m\].
     pub width: f64,
-    /// Young's modulus E [Pa] (c^D for the piezoelectric layer).
+    /// Young's modulus E \[Pa\] (c^D for the piezoelectric layer).
     pub youngs_modulus: f64,
-    /// Density ρ [kg/m³].
+    /// Density ρ \[kg/m³\].
     pub density: f64,
     /// Whether this is the piezoelectric layer.
     pub is_piezo: bool,
@@ -52,24 +52,24 @@ pub struct Layer {
 /// The piezoelectric layer's geometry relative to the neutral axis (paper Eq. 9).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PiezoLayer {
-    /// Distance z_c [m] from the composite neutral axis to the layer's mid-plane.
+    /// Distance z_c \[m\] from the composite neutral axis to the layer's mid-plane.
     pub z_c: f64,
-    /// Thickness h_p [m].
+    /// Thickness h_p \[m\].
     pub thickness: f64,
-    /// Width w_p [m].
+    /// Width w_p \[m\].
     pub width: f64,
 }
 
 /// Stiffness and inertia of one cross-section.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Section {
-    /// Mass per length ρA [kg/m] = Σ ρᵢbᵢhᵢ.
+    /// Mass per length ρA \[kg/m\] = Σ ρᵢbᵢhᵢ.
     pub rho_a: f64,
-    /// Axial stiffness EA [N] = Σ Eᵢbᵢhᵢ.
+    /// Axial stiffness EA \[N\] = Σ Eᵢbᵢhᵢ.
     pub ea: f64,
     /// Bending stiffness EI [N m²] about the neutral axis = Σ Eᵢbᵢ(hᵢ³/12 + hᵢ(zᵢ−z̄)²).
     pub ei: f64,
-    /// Height z̄ [m] of the neutral axis above the bottom face of the first layer.
+    /// Height z̄ \[m\] of the neutral axis above the bottom face of the first layer.
     pub neutral_axis: f64,
     /// The piezoelectric layer, if any.
     pub piezo: Option<PiezoLayer>,
@@ -158,9 +158,9 @@ pub struct SectionField {
     pub bare: Section,
     /// The section where the patch is.
     pub patched: Section,
-    /// Start of the patch [m] from the root.
+    /// Start of the patch \[m\] from the root.
     pub start: f64,
-    /// End of the patch [m] from the root (= start for no patch).
+    /// End of the patch \[m\] from the root (= start for no patch).
     pub end: f64,
 }
 

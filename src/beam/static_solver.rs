@@ -151,16 +151,16 @@ pub fn solve(model: &BeamModel, g: &[f64], s: &StaticSettings) -> Result<StaticS
 pub struct PointDeflection {
     /// The equilibrium.
     pub q: Vec<f64>,
-    /// The vertical load P [N] at the point.
+    /// The vertical load P \[N\] at the point.
     pub load: f64,
-    /// The point's height z reached [m].
+    /// The point's height z reached \[m\].
     pub z: f64,
     /// Secant iterations.
     pub iterations: usize,
 }
 
 /// The static shape under a vertical dead load P at material point X that puts
-/// the point at height `z_target` (|z − z_target| ≤ 1e-10·L), P by the secant
+/// the point at height `z_target` (|z − z_target| ≤ 1e-8·L), P by the secant
 /// method started from the linear estimate.
 pub fn deflect_point_to(
     model: &BeamModel,
@@ -178,7 +178,8 @@ pub fn deflect_point_to(
     k0.solve_in_place(&mut dq);
     let q_lin: Vec<f64> = model.reference().iter().zip(&dq).map(|(a, b)| a + b).collect();
     let dzdp = model.position(&q_lin, x)[1] - z0;
-    let tol = 1e-10 * model.length();
+    // The static residual tolerance (1e-10) limits z to ~1e-10 relative.
+    let tol = 1e-8 * model.length();
     let (mut p_prev, mut z_prev) = (0.0, z0);
     let mut q = model.reference();
     let mut p = (z_target - z0) / dzdp;
@@ -187,6 +188,9 @@ pub fn deflect_point_to(
         let z = model.position(&sol.q, x)[1];
         if (z - z_target).abs() <= tol {
             return Ok(PointDeflection { q: sol.q, load: p, z, iterations: it });
+        }
+        if z == z_prev {
+            return Err(StaticError { lambda: 1.0, reason: format!("secant stagnated at z = {z}") });
         }
         let p_next = p + (z_target - z) * (p - p_prev) / (z - z_prev);
         (p_prev, z_prev, q) = (p, z, sol.q);
