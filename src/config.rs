@@ -122,7 +122,7 @@ impl BeamConfig {
             curvature: Curvature::Paper,
             axial_gauss_points: 2,
             axial_stabilisation: 1.0,
-            bending_gauss_points: 4,
+            bending_gauss_points: 3,
         }
     }
 }

@@ -403,10 +403,16 @@ impl GeneralizedAlpha {
                 ws.vf[i] = (1.0 - af) * v[i] + af * state.v[i];
                 ws.am[i] = (1.0 - am_) * a[i] + am_ * state.a[i];
             }
-            let want_tangent = it < self.newton.max_iterations;
-            if want_tangent {
+            // Iteration 0 (the predictor) never converges in practice: build the
+            // tangent with the forces. Later iterations first check the residual
+            // with forces only and build the tangent only if another iteration is
+            // needed (the force is then recomputed with it, which is cheap).
+            let has_more = it < self.newton.max_iterations;
+            let mut tangent_built = false;
+            if it == 0 && has_more {
                 ws.matrix.set_zero();
                 system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, Some((c, &mut ws.matrix)));
+                tangent_built = true;
             } else {
                 system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, None);
             }
@@ -421,8 +427,12 @@ impl GeneralizedAlpha {
                 let state = State { t: state.t + h, q, v, a };
                 return Ok(Trial { state, report: StepReport { iterations: it, residual: res, scale } });
             }
-            if !want_tangent || !res.is_finite() {
+            if !has_more || !res.is_finite() {
                 break;
+            }
+            if !tangent_built {
+                ws.matrix.set_zero();
+                system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, Some((c, &mut ws.matrix)));
             }
             // ∂r/∂a_{n+1} = βh²(c_m M + c_c C + c_k K): Δq = −S⁻¹r, Δa = Δq/(βh²).
             ws.matrix.factor().map_err(StepError::Singular)?;

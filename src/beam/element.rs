@@ -20,12 +20,14 @@
 //! # Quadrature and membrane locking
 //!
 //! ε is a quartic in x, so ε² needs 5 Gauss points for exact integration; the
-//! paper's κ² (degree 6) needs 4. Integrating the axial energy exactly makes the
+//! paper's κ² (degree 6) needs 4, and 2 already integrate it exactly in the linear
+//! range (κ ≈ z'' linear). The default bending rule has 3 points (exact to degree
+//! 5): measured, its elastica and frequencies equal the 4-point ones to 3 digits
+//! (13 and 4 elements, k = 1 and 10), at 3/4 of the cost. Integrating the axial energy exactly makes the
 //! cubic element unable to bend without spurious stretching at large rotation (thin
 //! beam / membrane locking, Gerstmayr & Irschik 2008): the bending response stiffens
 //! by a factor that grows with (l/h)². Fewer axial points relax the spurious
-//! constraint. The default is 2 axial points (stabilised, below) and 4 bending
-//! points.
+//! constraint. The default is 2 axial points (stabilised, below).
 //!
 //! Measured (validation test `elastica_quadrature_and_locking`, 13 and 4
 //! elements, k = PL²/EI up to 10): 3–5 axial points lock (tip errors ~1e-3 with 13

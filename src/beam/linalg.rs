@@ -150,22 +150,28 @@ impl SystemMatrix for BandMatrix {
         let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.width());
         let scale = (0..n).map(|i| self.data[i * w + kl].abs()).fold(0.0, f64::max);
         let tiny = 1e-14 * scale.max(f64::MIN_POSITIVE);
+        // Row r's entry (r, j) lives at r·w + kl − r + j = r·(w − 1) + kl + j.
+        let off = |r: usize| r * (w - 1) + kl;
         for k in 0..n {
-            let pivot = self.data[k * w + kl];
+            let pivot = self.data[off(k) + k];
             if pivot.abs() <= tiny || pivot.is_nan() {
                 return Err(SingularMatrix { row: k });
             }
             let inv = 1.0 / pivot;
             let i1 = (k + kl).min(n - 1);
             let j1 = (k + ku).min(n - 1);
+            // Rows k+1..=i1 lie after row k: split so the pivot row is borrowed.
+            let (head, tail) = self.data.split_at_mut((k + 1) * w);
+            let urow = &head[off(k) + k + 1..=off(k) + j1];
             for i in k + 1..=i1 {
-                let ik = i * w + k + kl - i;
-                let l = self.data[ik] * inv;
-                self.data[ik] = l;
+                // Entry (i, k) is at or after row i's start i·w ≥ (k + 1)·w.
+                let at = off(i) + k - (k + 1) * w;
+                let l = tail[at] * inv;
+                tail[at] = l;
                 if l != 0.0 {
-                    for j in k + 1..=j1 {
-                        let u = self.data[k * w + j + kl - k];
-                        self.data[i * w + j + kl - i] -= l * u;
+                    let row = &mut tail[at + 1..=at + j1 - k];
+                    for (x, u) in row.iter_mut().zip(urow) {
+                        *x -= l * u;
                     }
                 }
             }
@@ -175,21 +181,18 @@ impl SystemMatrix for BandMatrix {
 
     fn solve_in_place(&self, b: &mut [f64]) {
         let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.width());
+        let off = |r: usize| r * (w - 1) + kl;
         for i in 0..n {
             let j0 = i.saturating_sub(kl);
-            let mut acc = b[i];
-            for j in j0..i {
-                acc -= self.data[i * w + j + kl - i] * b[j];
-            }
-            b[i] = acc;
+            let row = &self.data[off(i) + j0..off(i) + i];
+            let acc: f64 = row.iter().zip(&b[j0..i]).map(|(l, y)| l * y).sum();
+            b[i] -= acc;
         }
         for i in (0..n).rev() {
             let j1 = (i + ku).min(n - 1);
-            let mut acc = b[i];
-            for j in i + 1..=j1 {
-                acc -= self.data[i * w + j + kl - i] * b[j];
-            }
-            b[i] = acc / self.data[i * w + kl];
+            let row = &self.data[off(i) + i + 1..=off(i) + j1];
+            let acc: f64 = row.iter().zip(&b[i + 1..=j1]).map(|(u, x)| u * x).sum();
+            b[i] = (b[i] - acc) / self.data[off(i) + i];
         }
     }
 }
