@@ -99,6 +99,34 @@ impl Mesh {
         Self { nodes, elements, coordinates: next }
     }
 
+    /// A chain of `elements` elements over [0, length], uniform except that, for each
+    /// of `points` strictly inside (0, length) that is not already a node, the
+    /// nearest interior node not yet moved is moved onto it (e.g. the patch edges:
+    /// a section jump inside an element makes the cubic element's curvature
+    /// inexact; measured 2.3 % tip-deflection error with 13 elements for the patch
+    /// edge at 0.013 m).
+    pub fn chain_snapped(length: f64, elements: usize, points: &[f64]) -> Self {
+        let mut mesh = Self::chain(length, elements);
+        let l = length / elements as f64;
+        let mut moved = vec![false; elements + 1];
+        for &p in points {
+            if p <= 0.0 || p >= length {
+                continue;
+            }
+            let i = (p / l).round() as usize;
+            if (mesh.nodes[i].x - p).abs() <= 1e-12 * length || i == 0 || i == elements || moved[i] {
+                continue;
+            }
+            mesh.nodes[i].x = p;
+            moved[i] = true;
+        }
+        for (k, el) in mesh.elements.iter_mut().enumerate() {
+            el.x0 = mesh.nodes[k].x;
+            el.length = mesh.nodes[k + 1].x - mesh.nodes[k].x;
+        }
+        mesh
+    }
+
     /// The straight, unstretched reference configuration e₀: r = (X, 0), r_x = (1, 0).
     pub fn reference(&self) -> Vec<f64> {
         let mut e = vec![0.0; self.coordinates];
@@ -231,6 +259,16 @@ mod tests {
             vec![0, 1, 16, 17, 18, 19]
         );
         assert_eq!(m.fixed_coordinates(EndCondition::Free, EndCondition::Pinned), vec![16, 17]);
+    }
+
+    #[test]
+    fn snapped_chain_puts_nodes_on_points() {
+        let m = Mesh::chain_snapped(0.13, 13, &[0.013, 0.06, 0.0]);
+        assert!((m.nodes[1].x - 0.013).abs() < 1e-15);
+        assert!((m.nodes[6].x - 0.06).abs() < 1e-15);
+        assert!((m.elements[1].length - 0.007).abs() < 1e-15);
+        let total: f64 = m.elements.iter().map(|e| e.length).sum();
+        assert!((total - 0.13).abs() < 1e-15);
     }
 
     #[test]

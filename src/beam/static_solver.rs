@@ -198,3 +198,141 @@ pub fn deflect_point_to(
     }
     Err(StaticError { lambda: 1.0, reason: "secant on the point load did not converge".into() })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::mesh::Mesh;
+    use crate::beam::model::Discretisation;
+    use crate::beam::section::SectionField;
+    use crate::config::{BeamConfig, Curvature, EndCondition, PatchConfig};
+
+    /// VALIDATION-DATA.md "Beam" (EI = 4.21875e-4 N m², L = 0.13 m).
+    const EI: f64 = 4.21875e-4;
+    const L: f64 = 0.13;
+
+    fn bare() -> PatchConfig {
+        PatchConfig { length: 0.0, ..PatchConfig::paper_default() }
+    }
+
+    #[test]
+    fn small_tip_load_gives_linear_cantilever_deflection() {
+        // Euler–Bernoulli: δ = PL³/(3EI); P = 1e-5 N → δ = 1.7e-5 m (linear range:
+        // the nonlinear correction is O((δ/L)²) ~ 1e-8). Tolerance 1e-6 relative.
+        let m = BeamModel::new(&BeamConfig::paper_default(), &bare());
+        let p = 1e-5;
+        let s = solve(&m, &m.tip_load([0.0, p]), &StaticSettings::default()).unwrap();
+        let d = m.position(&s.q, L)[1];
+        let exact = p * L.powi(3) / (3.0 * EI);
+        assert!((d / exact - 1.0).abs() < 1e-6, "beam::static_solver/element: δ = {d} vs {exact}");
+    }
+
+    #[test]
+    fn stepped_section_with_unaligned_patch_matches_hand_calculation() {
+        // Tip load P, linear: δ = P ∫₀ᴸ (L − x)²/EI(x) dx = P Σ ((L − a)³ − (L − b)³)/(3 EIᵢ)
+        // over the bare / patched / bare segments.
+        let seg = |a: f64, b: f64, ei: f64| ((L - a).powi(3) - (L - b).powi(3)) / (3.0 * ei);
+        let p = 1e-5;
+        let deflection_of = |m: BeamModel, offset: f64, length: f64| {
+            let (eb, ep) = (m.sections.bare.ei, m.sections.patched.ei);
+            let exact =
+                p * (seg(0.0, offset, eb) + seg(offset, offset + length, ep) + seg(offset + length, L, eb));
+            let s = solve(&m, &m.tip_load([0.0, p]), &StaticSettings::default()).unwrap();
+            (m.position(&s.q, L)[1], exact, m)
+        };
+        let deflection = |elements: usize, offset: f64, length: f64| {
+            let beam = BeamConfig { elements, ..BeamConfig::paper_default() };
+            let patch = PatchConfig { offset, length, ..PatchConfig::paper_default() };
+            deflection_of(BeamModel::new(&beam, &patch), offset, length)
+        };
+        // Patch edges on nodes (0.01, 0.06 with 13 elements): the exact solution is
+        // piecewise cubic, so the Hermite elements reproduce it (1e-6).
+        let (d, exact, _) = deflection(13, 0.01, 0.05);
+        assert!((d / exact - 1.0).abs() < 1e-6, "beam::section/element: aligned stepped δ = {d} vs {exact}");
+        // Patch [0.013, 0.06): an edge inside element 2. The curvature jump inside an
+        // element is not representable by the cubic: a first-order error (measured
+        // 2.3 %, 0.77 %, 0.51 % with 13, 26, 52 elements; the constant depends on
+        // where the edge falls in its element). It must decrease, and by at least 3×
+        // from 13 to 52 elements.
+        let mut errors = Vec::new();
+        for n in [13, 26, 52] {
+            let (d, exact, m) = deflection(n, 0.013, 0.047);
+            errors.push((d / exact - 1.0).abs());
+            if n == 13 {
+                // The mass is integrated exactly: ρA_b L + (ρA_p − ρA_b)·0.047.
+                let mass =
+                    m.sections.bare.rho_a * L + (m.sections.patched.rho_a - m.sections.bare.rho_a) * 0.047;
+                let total: f64 = m
+                    .elements
+                    .iter()
+                    .map(|el| {
+                        let mi = el.mass_integrals();
+                        mi[0][0] + mi[0][2] + mi[2][0] + mi[2][2]
+                    })
+                    .sum();
+                assert!((total / mass - 1.0).abs() < 1e-13, "beam::element: patched mass {total} vs {mass}");
+            }
+        }
+        assert!(
+            errors[1] < errors[0] && errors[2] < errors[1] && errors[2] < errors[0] / 3.0,
+            "beam::element: stepped errors {errors:?}"
+        );
+        // With the nodes snapped onto the patch edges the solution is exact again.
+        let beam = BeamConfig::paper_default();
+        let patch = PatchConfig { offset: 0.013, length: 0.047, ..PatchConfig::paper_default() };
+        let mesh = Mesh::chain_snapped(L, 13, &[0.013, 0.06]);
+        let sections = SectionField::new(&beam, &patch);
+        let m = BeamModel::with_mesh(mesh, sections, beam.root, beam.tip, Discretisation::from_config(&beam));
+        let (d, exact, _) = deflection_of(m, 0.013, 0.047);
+        assert!((d / exact - 1.0).abs() < 1e-6, "beam::mesh: snapped stepped δ = {d} vs {exact}");
+    }
+
+    #[test]
+    fn hinge_transmits_force_but_no_moment() {
+        // Clamped–clamped beam with a hinge at mid-span and a small load P there:
+        // each half is a cantilever carrying P/2 at its tip, δ = (P/2)(L/2)³/(3EI).
+        let mesh = Mesh::chain_with_hinges(L, 8, &[4]);
+        let sections = SectionField::new(&BeamConfig::paper_default(), &bare());
+        let disc = Discretisation::from_config(&BeamConfig {
+            curvature: Curvature::Exact,
+            ..BeamConfig::paper_default()
+        });
+        let m = BeamModel::with_mesh(mesh, sections, EndCondition::Clamped, EndCondition::Clamped, disc);
+        // P small enough that membrane stiffening, ~(N L²/EI) ∝ P², is < 1e-8.
+        let p = 1e-7;
+        let s = solve(&m, &m.point_load(L / 2.0, [0.0, p]), &StaticSettings::default()).unwrap();
+        let d = m.position(&s.q, L / 2.0)[1];
+        let exact = 0.5 * p * (L / 2.0).powi(3) / (3.0 * EI);
+        assert!((d / exact - 1.0).abs() < 1e-6, "beam::mesh (hinge): δ = {d} vs {exact}");
+        // The slopes on the two sides of the hinge differ (a kink), ±3δ/(L/2)·½.
+        let node = &m.mesh.nodes[4];
+        let e = m.expand(&s.q);
+        let (left, right) = (e[node.slope_left + 1], e[node.slope_right + 1]);
+        assert!(
+            left > 0.0 && right < 0.0 && (left + right).abs() < 1e-9 * left,
+            "beam::mesh: hinge slopes {left}, {right}"
+        );
+    }
+
+    #[test]
+    fn pinned_pinned_has_no_spurious_axial_mode() {
+        // Euler–Bernoulli pinned–pinned: f_n = n²π/(2L²)·√(EI/ρA) = 13.1723, 52.689 Hz.
+        // The 2-point axial rule alone has a zero-energy mode (no slope prescribed);
+        // the default stabilisation removes it (beam::element docs).
+        use crate::beam::damping::modes;
+        let eb = |n: f64| n * n * std::f64::consts::PI / (2.0 * L * L) * (EI / 0.021f64).sqrt();
+        let pp = BeamConfig {
+            root: EndCondition::Pinned,
+            tip: EndCondition::Pinned,
+            ..BeamConfig::paper_default()
+        };
+        let f = modes(&BeamModel::new(&pp, &bare())).frequencies_hz();
+        for (i, fi) in f[..2].iter().enumerate() {
+            let e = eb(i as f64 + 1.0);
+            assert!((fi / e - 1.0).abs() < 1e-3, "beam::element: pinned–pinned f{} = {fi} vs {e}", i + 1);
+        }
+        let unstabilised = BeamConfig { axial_stabilisation: 0.0, ..pp };
+        let f0 = modes(&BeamModel::new(&unstabilised, &bare())).frequencies_hz()[0];
+        assert!(f0 < 0.1, "beam::element: expected the 2-point rule's zero-energy mode, got f = {f0}");
+    }
+}
