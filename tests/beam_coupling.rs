@@ -99,7 +99,12 @@ fn state_dependent_load_monolithic_equals_strong_coupling_loop() {
     // Both are converged to the Newton floor (100·ε·EA ≈ 1.8e-9 N, ~1e-7 of the
     // 2.5e-2 N inertia scale): agreement to 1e-8 relative (measured 1.3e-9).
     let rel = (part.q[dof] - mono.q[dof]).abs() / mono.q[dof].abs();
-    assert!(rel < 1e-8, "beam::dynamics: partitioned tip {} vs monolithic {} ({rel:e})", part.q[dof], mono.q[dof]);
+    assert!(
+        rel < 1e-8,
+        "beam::dynamics: partitioned tip {} vs monolithic {} ({rel:e})",
+        part.q[dof],
+        mono.q[dof]
+    );
     assert!(sub_iterations < 40 * 20, "beam::dynamics: {sub_iterations} sub-iterations");
 }
 
@@ -212,7 +217,13 @@ fn charge_unknown_plugs_in_and_balances_energy() {
         q_max = q_max.max(s.q[n].abs());
     }
     let balance = (sys.energy(&s) + dissipated - e0) / dissipated;
-    assert!(dissipated > 0.05 * e0, "validation: too little electrical dissipation ({dissipated:e} of {e0:e})");
-    assert!(balance.abs() < 1e-3, "beam::dynamics (coupled): energy balance error {balance:e} of the dissipated energy");
+    assert!(
+        dissipated > 0.05 * e0,
+        "validation: too little electrical dissipation ({dissipated:e} of {e0:e})"
+    );
+    assert!(
+        balance.abs() < 1e-3,
+        "beam::dynamics (coupled): energy balance error {balance:e} of the dissipated energy"
+    );
     assert!(q_max > 0.0);
 }

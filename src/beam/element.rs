@@ -56,6 +56,9 @@
 //!   approach", J. Sound Vib. 318 (2008) 461–487.
 //! - A. A. Shabana, *Computational Continuum Mechanics*, 3rd ed., 2018, §6.
 
+// Index loops mirror the 2 × 2 block formulas of the module docs.
+#![allow(clippy::needless_range_loop)]
+
 use crate::config::Curvature;
 
 use super::section::SectionField;
@@ -261,6 +264,65 @@ impl CableElement {
         let a = shape::apply(&shape::n_x(x, self.length), e);
         let b = shape::apply(&shape::n_xx(x, self.length), e);
         curvature_value(self.curvature, a, b)
+    }
+
+    /// ∫κ dx over the local interval [xa, xb] ⊂ [0, l] (3 Gauss points: exact for
+    /// the paper's κ, a cubic in x), with optionally its gradient ∂/∂e and Hessian
+    /// ∂²/∂e² (overwritten). The piezoelectric voltage of a patch element is
+    /// V_p,i = b_p h_p z_c (1/l)∫κ dx (paper Eq. 9, `beam::section`).
+    pub fn curvature_integral(
+        &self,
+        e: &Vec8,
+        xa: f64,
+        xb: f64,
+        grad: Option<&mut Vec8>,
+        hess: Option<&mut Mat8>,
+    ) -> f64 {
+        let e = &relative(e);
+        let l = self.length;
+        let (gx, gw) = gauss_legendre(3);
+        let half = 0.5 * (xb - xa);
+        let mut total = 0.0;
+        let mut g = [0.0; 8];
+        let mut hm = [[0.0; 8]; 8];
+        let want_h = hess.is_some();
+        for (x, w) in gx.iter().zip(gw) {
+            let xl = xa + half * (1.0 + x);
+            let (nx, nxx) = (shape::n_x(xl, l), shape::n_xx(xl, l));
+            let a = shape::apply(&nx, e);
+            let b = shape::apply(&nxx, e);
+            let h = curvature_hessian(self.curvature, a, b);
+            let wt = w * half;
+            total += wt * h.kappa;
+            for i in 0..4 {
+                for r in 0..2 {
+                    g[2 * i + r] += wt * (nx[i] * h.ga[r] + nxx[i] * h.gb[r]);
+                }
+            }
+            if want_h {
+                for i in 0..4 {
+                    for j in 0..4 {
+                        let mut blk = [[0.0; 2]; 2];
+                        for r in 0..2 {
+                            for c in 0..2 {
+                                blk[r][c] = wt
+                                    * (nx[i] * nx[j] * h.haa[r][c]
+                                        + nx[i] * nxx[j] * h.hab[r][c]
+                                        + nxx[i] * nx[j] * h.hab[c][r]);
+                            }
+                        }
+                        add_block(&mut hm, i, j, blk);
+                    }
+                }
+            }
+        }
+        if let Some(out) = grad {
+            *out = g;
+        }
+        if let Some(out) = hess {
+            *out = hm;
+        }
+        total
     }
 
     /// Elastic force F = ∂U/∂e, written into `f`; with `k` given, also the tangent
@@ -601,6 +663,52 @@ mod tests {
                 ((up - ue) / ue).abs() < 1e-3,
                 "beam::element: bending energies {up} vs {ue} at ε = {eps}"
             );
+        }
+    }
+
+    #[test]
+    fn curvature_integral_gradient_and_hessian_match_finite_differences() {
+        for form in [Curvature::Paper, Curvature::Exact] {
+            let el = element(form, 2, 3);
+            let e = deformed(el.length);
+            let (xa, xb) = (0.3 * el.length, 0.9 * el.length);
+            let (mut g, mut hm) = ([0.0; 8], [[0.0; 8]; 8]);
+            el.curvature_integral(&e, xa, xb, Some(&mut g), Some(&mut hm));
+            let gmax = g.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let hmax = hm.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+            for j in 0..8 {
+                let h = 1e-7;
+                let (mut ep, mut em) = (e, e);
+                ep[j] += h;
+                em[j] -= h;
+                let (mut gp, mut gm) = ([0.0; 8], [0.0; 8]);
+                let vp = el.curvature_integral(&ep, xa, xb, Some(&mut gp), None);
+                let vm = el.curvature_integral(&em, xa, xb, Some(&mut gm), None);
+                let fd = (vp - vm) / (2.0 * h);
+                assert!((fd - g[j]).abs() < 1e-6 * gmax, "beam::element ({form:?}): ∫κ gradient [{j}]");
+                for i in 0..8 {
+                    let fd = (gp[i] - gm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - hm[i][j]).abs() < 1e-6 * hmax,
+                        "beam::element ({form:?}): ∫κ Hessian [{i}][{j}]"
+                    );
+                }
+            }
+            // Exactness for the paper's κ (a cubic): compare with 6 Gauss points.
+            if form == Curvature::Paper {
+                let (gx, gw) = gauss_legendre(6);
+                let half = 0.5 * (xb - xa);
+                let reference: f64 = gx
+                    .iter()
+                    .zip(gw)
+                    .map(|(x, w)| w * half * el.curvature_at(&e, xa + half * (1.0 + x)))
+                    .sum();
+                let v = el.curvature_integral(&e, xa, xb, None, None);
+                assert!(
+                    (v - reference).abs() < 1e-12 * reference.abs(),
+                    "beam::element: ∫κ {v} vs {reference}"
+                );
+            }
         }
     }
 

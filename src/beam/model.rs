@@ -377,6 +377,61 @@ impl BeamModel {
         out
     }
 
+    /// ∫κ dX over the material interval [a, b] (a patch), and optionally its
+    /// gradient ∂/∂q (free coordinates, overwritten) and its Hessian scaled by `s`
+    /// added into a matrix. For the patch: V_p = b_p h_p z_c ∫κ dX / l_p, its
+    /// generalised force F_elec = Q ∂V_p/∂q and tangent −Q ∂²V_p/∂q² (paper Eqs.
+    /// 9–12 with equal elements; the next issue's piezo module).
+    pub fn curvature_integral(
+        &self,
+        q: &[f64],
+        a: f64,
+        b: f64,
+        mut grad: Option<&mut [f64]>,
+        mut hess: Option<(f64, &mut dyn MatrixAdd)>,
+    ) -> f64 {
+        if let Some(g) = grad.as_deref_mut() {
+            g.fill(0.0);
+        }
+        let mut total = 0.0;
+        let (mut ge, mut he) = ([0.0; 8], [[0.0; 8]; 8]);
+        for (i, el) in self.elements.iter().enumerate() {
+            let (xa, xb) = (a.max(el.x0) - el.x0, b.min(el.x0 + el.length) - el.x0);
+            if xb <= xa {
+                continue;
+            }
+            let e = self.element_coordinates(i, q);
+            let want_h = hess.is_some();
+            total +=
+                el.curvature_integral(&e, xa, xb, Some(&mut ge), if want_h { Some(&mut he) } else { None });
+            let g = &self.gather[i];
+            if let Some(out) = grad.as_deref_mut() {
+                for (k, &gk) in g.iter().enumerate() {
+                    if gk != FIXED {
+                        out[gk] += ge[k];
+                    }
+                }
+            }
+            if let Some((s, m)) = hess.as_mut() {
+                for r in 0..8 {
+                    for c in 0..8 {
+                        if g[r] != FIXED && g[c] != FIXED {
+                            m.add(g[r], g[c], *s * he[r][c]);
+                        }
+                    }
+                }
+            }
+        }
+        total
+    }
+
+    /// Adds the paper's start-up excitation (§3.2): the distributed force of total
+    /// `force` in +z, active on [0, duration).
+    pub fn add_excitation(&mut self, excitation: &crate::config::ExcitationConfig) {
+        let g = self.distributed_load([0.0, excitation.force]);
+        self.add_load(g, Some((0.0, excitation.duration)));
+    }
+
     /// Adds a constant generalised load, active on `window` = [start, end) or always.
     pub fn add_load(&mut self, force: Vec<f64>, window: Option<(f64, f64)>) {
         assert_eq!(force.len(), self.dim(), "beam::model: load has the wrong size");
@@ -527,6 +582,53 @@ mod tests {
             })
             .sum();
         assert!((total - 0.021 * 0.13).abs() < 1e-15, "beam::model: total mass {total}");
+    }
+
+    #[test]
+    fn curvature_integral_matches_finite_differences_across_elements() {
+        let m = cantilever(5);
+        let q = deformed(&m);
+        let (a, b) = (0.013, 0.071);
+        let n = m.dim();
+        let mut g = vec![0.0; n];
+        let mut hm = BandMatrix::zeros(n, m.bandwidth(), m.bandwidth());
+        m.curvature_integral(&q, a, b, Some(&mut g), Some((1.0, &mut hm)));
+        let hd = hm.to_dense();
+        let (gmax, hmax) = (g.iter().fold(0.0f64, |x, v| x.max(v.abs())), hd.amax());
+        for j in 0..n {
+            let h = 1e-7;
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[j] += h;
+            qm[j] -= h;
+            let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
+            let fd = (m.curvature_integral(&qp, a, b, Some(&mut gp), None)
+                - m.curvature_integral(&qm, a, b, Some(&mut gm), None))
+                / (2.0 * h);
+            assert!((fd - g[j]).abs() < 1e-6 * gmax, "beam::model: ∫κ gradient [{j}]");
+            for i in 0..n {
+                let fd = (gp[i] - gm[i]) / (2.0 * h);
+                assert!((fd - hd[(i, j)]).abs() < 1e-6 * hmax, "beam::model: ∫κ Hessian [{i}][{j}]");
+            }
+        }
+        // The integral is additive over sub-intervals.
+        let split =
+            m.curvature_integral(&q, a, 0.04, None, None) + m.curvature_integral(&q, 0.04, b, None, None);
+        let whole = m.curvature_integral(&q, a, b, None, None);
+        assert!((split - whole).abs() < 1e-14, "beam::model: ∫κ not additive");
+    }
+
+    #[test]
+    fn excitation_is_active_on_its_window() {
+        let mut m = cantilever(4);
+        m.add_excitation(&crate::config::ExcitationConfig::paper_default());
+        let mut f = vec![0.0; m.dim()];
+        m.external_force(0.05, &mut f);
+        let total: f64 =
+            m.mesh.nodes[1..].iter().map(|n| f[m.dofs.free_index[n.position + 1].unwrap()]).sum();
+        // The clamped root node's share (F/(2·4)) is absorbed by the support.
+        assert!((total - 9.3e-2 * (1.0 - 1.0 / 8.0)).abs() < 1e-15, "beam::model: excitation {total}");
+        m.external_force(0.1, &mut f);
+        assert!(f.iter().all(|v| *v == 0.0), "beam::model: excitation must end at 0.1 s");
     }
 
     #[test]

@@ -199,6 +199,23 @@ pub fn deflect_point_to(
     Err(StaticError { lambda: 1.0, reason: "secant on the point load did not converge".into() })
 }
 
+/// The initial state of the configuration (paper §3.1): at rest, straight, or in
+/// the static shape under a vertical tip load that puts the tip at
+/// `tip_deflection`; the acceleration is consistent with the model's loads at t = 0.
+pub fn initial_state(
+    model: &BeamModel,
+    initial: &crate::config::InitialConfig,
+    s: &StaticSettings,
+) -> Result<super::dynamics::State, StaticError> {
+    let q = if initial.tip_deflection == 0.0 {
+        model.reference()
+    } else {
+        deflect_point_to(model, model.length(), initial.tip_deflection, s)?.q
+    };
+    super::dynamics::State::at_rest(model, 0.0, q)
+        .map_err(|e| StaticError { lambda: 0.0, reason: e.to_string() })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -213,6 +230,24 @@ mod tests {
 
     fn bare() -> PatchConfig {
         PatchConfig { length: 0.0, ..PatchConfig::paper_default() }
+    }
+
+    #[test]
+    fn initial_state_puts_the_tip_at_the_configured_height() {
+        let m = BeamModel::new(&BeamConfig { elements: 6, ..BeamConfig::paper_default() }, &bare());
+        let init = crate::config::InitialConfig { tip_deflection: 0.01 };
+        let s = initial_state(&m, &init, &StaticSettings::default()).unwrap();
+        assert!((m.position(&s.q, L)[1] - 0.01).abs() <= 1e-8 * L, "beam::static_solver: initial tip z");
+        assert!(s.v.iter().all(|v| *v == 0.0));
+        // At rest in static equilibrium under the (removed) tip load: M a = −F(q) ≠ 0.
+        assert!(s.a.iter().any(|a| a.abs() > 0.0));
+        let straight = initial_state(
+            &m,
+            &crate::config::InitialConfig { tip_deflection: 0.0 },
+            &StaticSettings::default(),
+        )
+        .unwrap();
+        assert_eq!(straight.q, m.reference());
     }
 
     #[test]
