@@ -170,8 +170,8 @@ impl SecondOrderSystem for BeamWithCharge<'_> {
             }
             None => self.beam.forces(t, &q[..n], &v[..n], fi, fe, None),
         }
-        for i in 0..n {
-            fi[i] -= qc * self.b[i];
+        for (f, b) in fi.iter_mut().zip(&self.b) {
+            *f -= qc * b;
         }
         fq[0] = self.r * v[n] + qc / self.cap - self.vp(&q[..n]);
         fqe[0] = 0.0;
