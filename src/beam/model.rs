@@ -216,8 +216,10 @@ impl BeamModel {
     /// axial block, applied to the linearised axial strain rate u̇' (which is not
     /// zero in inextensible bending, where u̇' = −w'ẇ'), damps the foreshortening of
     /// a bending beam with the axial stiffness, a spurious damping growing with the
-    /// amplitude squared (measured: with β = 1e-4 s and a 1 mm tip amplitude, mode 1
-    /// decayed to 0.70 in two periods instead of 0.98).
+    /// amplitude squared. Measured with ζ₁ = ζ₂ = 0.02 (validation tests
+    /// `log_decrement_*`, `modal_damping_is_amplitude_independent`): full K₀ gives
+    /// ζ = 0.0298 at 1 mm tip amplitude and no oscillation at all (over-damped) from
+    /// 13 mm; the bending part gives 0.019998 and 0.02017.
     pub fn set_rayleigh(&mut self, alpha: f64, beta: f64) {
         self.rayleigh = (alpha, beta);
         if alpha == 0.0 && beta == 0.0 {

@@ -321,36 +321,24 @@ fn undamped_free_vibration_conserves_energy() {
     assert!(worst < 1e-3, "beam::dynamics/element: energy drift {worst:.2e} > 0.1 %");
 }
 
-/// Rayleigh damping from ζ₁ = ζ₂ = 0.02 (paper Eq. 14): released at rest from the
-/// first mode shape (tip at 1 mm, linear range), the tip response decays with the
-/// logarithmic decrement δ = 2πζ/√(1 − ζ²). ζ measured from a least-squares fit of
-/// ln(peak) over 10 cycles (peaks by parabolic interpolation) must be within 2 % of
-/// 0.02. ρ∞ = 1 (no numerical dissipation), Δt = 1e-4 s.
-#[test]
-fn log_decrement_matches_modal_damping_ratio() {
-    let zeta = 0.02;
-    let mut m = cantilever(13);
-    let (alpha, beta) = damping::rayleigh_coefficients(&DampingConfig::ModalRatio { zeta }, &m);
-    m.set_rayleigh(alpha, beta);
-    let md = modes(&m);
-    let phi = md.shapes.column(0);
+/// ζ of the tip response from a least-squares fit of ln(peak) over ~10 cycles
+/// (maxima over ± a quarter period, robust to round-off wiggles of ~1e-9 m near the
+/// crests, refined by parabolic interpolation; the first sample is the release).
+/// ρ∞ = 1 (no numerical dissipation), Δt = 1e-4 s. Returns (ζ, number of peaks).
+fn measured_zeta(m: &BeamModel, q0: Vec<f64>) -> (f64, usize) {
+    let md = modes(m);
     let tip_z = m.dofs.free_index[m.mesh.nodes.last().unwrap().position + 1].unwrap();
-    let scale = 1e-3 / phi[tip_z];
-    let q0: Vec<f64> = m.reference().iter().enumerate().map(|(i, r)| r + scale * phi[i]).collect();
-    let mut state = State::at_rest(&m, 0.0, q0).expect("beam::dynamics: initial acceleration");
+    let mut state = State::at_rest(m, 0.0, q0).expect("beam::dynamics: initial acceleration");
     let ga = GeneralizedAlpha::new(1.0, NewtonSettings { tolerance: 1e-10, max_iterations: 20 });
-    let mut ws = Workspace::new(&m);
+    let mut ws = Workspace::new(m);
     let h = 1e-4;
     let period = 2.0 * std::f64::consts::PI / md.omega[0];
     let steps = (10.5 * period / h) as usize;
     let mut z = vec![state.q[tip_z]];
     for _ in 0..steps {
-        ga.step(&m, &mut state, h, &mut ws).unwrap_or_else(|e| panic!("beam::dynamics: {e}"));
+        ga.step(m, &mut state, h, &mut ws).unwrap_or_else(|e| panic!("beam::dynamics: {e}"));
         z.push(state.q[tip_z]);
     }
-    // Maxima over ± a quarter period (robust to round-off wiggles of ~1e-9 m near
-    // the crests), refined by parabolic interpolation; the first sample is the
-    // release.
     let w = (0.25 * period / h) as usize;
     let mut peaks = vec![z[0]];
     for i in w..z.len() - w {
@@ -361,21 +349,66 @@ fn log_decrement_matches_modal_damping_ratio() {
             peaks.push(b - 0.25 * (a - c) * x);
         }
     }
-    assert!(peaks.len() >= 11, "validation: only {} peaks", peaks.len());
     let n = peaks.len() as f64;
     let (sx, sy, sxx, sxy) = peaks.iter().enumerate().fold((0.0, 0.0, 0.0, 0.0), |acc, (i, p)| {
         let (x, y) = (i as f64, p.ln());
         (acc.0 + x, acc.1 + y, acc.2 + x * x, acc.3 + x * y)
     });
     let delta = -(n * sxy - sx * sy) / (n * sxx - sx * sx);
-    let zeta_measured = delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt();
+    (delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt(), peaks.len())
+}
+
+fn damped_cantilever(zeta: f64) -> BeamModel {
+    let mut m = cantilever(13);
+    let (alpha, beta) = damping::rayleigh_coefficients(&DampingConfig::ModalRatio { zeta }, &m);
+    m.set_rayleigh(alpha, beta);
+    m
+}
+
+/// Rayleigh damping from ζ₁ = ζ₂ = 0.02 (paper Eq. 14): released at rest from the
+/// first mode shape (tip at 1 mm, linear range, so only mode 1 is excited), the tip
+/// response decays with the logarithmic decrement δ = 2πζ/√(1 − ζ²). Reference: the
+/// requested ζ = 0.02; tolerance 2 %.
+#[test]
+fn log_decrement_matches_modal_damping_ratio() {
+    let zeta = 0.02;
+    let m = damped_cantilever(zeta);
+    let (alpha, beta) = m.rayleigh();
+    let md = modes(&m);
+    let phi = md.shapes.column(0);
+    let tip_z = m.dofs.free_index[m.mesh.nodes.last().unwrap().position + 1].unwrap();
+    let scale = 1e-3 / phi[tip_z];
+    let q0: Vec<f64> = m.reference().iter().enumerate().map(|(i, r)| r + scale * phi[i]).collect();
+    let (zeta_measured, peaks) = measured_zeta(&m, q0);
     let err = zeta_measured / zeta - 1.0;
     println!(
-        "log decrement: α = {alpha:.4} 1/s, β = {beta:.4e} s, δ = {delta:.5}, ζ = {zeta_measured:.6} ({err:+.2e} vs 0.02), {} peaks",
-        peaks.len()
+        "log decrement (mode 1, 1 mm): α = {alpha:.4} 1/s, β = {beta:.4e} s, ζ = {zeta_measured:.6} ({err:+.2e}), {peaks} peaks"
     );
+    assert!(peaks >= 11, "validation: only {peaks} peaks");
     assert!(
         err.abs() < 0.02,
         "beam::damping/dynamics: measured ζ = {zeta_measured} vs {zeta} (error {err:+.2e} > 2 %)"
+    );
+}
+
+/// The damping must not depend on the amplitude (C is constant and acts on the
+/// bending part only: see `BeamModel::set_rayleigh`). Released from the static
+/// tip-load shape with the tip at 13 mm (10 % of L; mostly mode 1, whose ζ is also
+/// mode 2's), the measured ζ must be within 5 % of 0.02 (the geometric
+/// nonlinearity and the mode-2 content perturb the crests).
+#[test]
+fn modal_damping_is_amplitude_independent() {
+    let zeta = 0.02;
+    let m = damped_cantilever(zeta);
+    let d = static_solver::deflect_point_to(&m, L, 0.013, &StaticSettings::default())
+        .unwrap_or_else(|e| panic!("beam::static_solver: {e}"));
+    let (zeta_measured, peaks) = measured_zeta(&m, d.q);
+    let err = zeta_measured / zeta - 1.0;
+    println!(
+        "log decrement (static tip-load shape, 13 mm): ζ = {zeta_measured:.6} ({err:+.2e}), {peaks} peaks"
+    );
+    assert!(
+        err.abs() < 0.05,
+        "beam::model (Rayleigh C): ζ at 13 mm = {zeta_measured} vs {zeta} (error {err:+.2e} > 5 %)"
     );
 }
