@@ -131,7 +131,14 @@ impl BandMatrix {
 impl MatrixAdd for BandMatrix {
     #[inline]
     fn add(&mut self, i: usize, j: usize, v: f64) {
-        debug_assert!(j + self.kl >= i && j <= i + self.ku, "({i}, {j}) outside the band");
+        // Checked also in release: an entry outside the band (e.g. a dense load
+        // Jacobian added into a band matrix) must not corrupt a neighbouring entry.
+        assert!(
+            j + self.kl >= i && j <= i + self.ku,
+            "beam::linalg: entry ({i}, {j}) outside the band (kl = {}, ku = {}); use a BorderedBandMatrix or DenseMatrix",
+            self.kl,
+            self.ku
+        );
         let w = self.width();
         self.data[i * w + j + self.kl - i] += v;
     }
