@@ -619,6 +619,75 @@ mod tests {
         assert!((split - whole).abs() < 1e-14, "beam::model: ∫κ not additive");
     }
 
+    /// The Newton matrix c_m M + c_c C + c_k K assembled by `forces`, one
+    /// coefficient at a time, against finite differences of M a and of
+    /// f(q, v) = F_elastic(q) + C v in v (at fixed q) and in q (at fixed v), with
+    /// Rayleigh damping on, at a strongly deformed, moving state. (The generalised-α
+    /// chain rule c_m = (1 − α_m)/(βh²), … is checked by the integrator's order test.)
+    #[test]
+    fn newton_matrix_pieces_are_jacobians() {
+        use crate::beam::dynamics::TangentCoefficients;
+        let mut m = cantilever(4);
+        m.set_rayleigh(4.5, 1.3e-4);
+        let n = m.dim();
+        let q = deformed(&m);
+        let v: Vec<f64> = (0..n).map(|i| 0.3 * ((i as f64) * 0.7).sin()).collect();
+        let f = |q: &[f64], v: &[f64]| {
+            let (mut fi, mut fe) = (vec![0.0; n], vec![0.0; n]);
+            m.forces(0.0, q, v, &mut fi, &mut fe, None);
+            fi
+        };
+        let ma = |a: &[f64]| {
+            let mut out = vec![0.0; n];
+            m.mass_times(a, &mut out);
+            out
+        };
+        let matrix = |c: TangentCoefficients| {
+            let mut mat = m.new_matrix();
+            let (mut fi, mut fe) = (vec![0.0; n], vec![0.0; n]);
+            m.forces(0.0, &q, &v, &mut fi, &mut fe, Some((c, &mut mat)));
+            mat.to_dense()
+        };
+        let pieces: [(&str, TangentCoefficients); 3] = [
+            ("M", TangentCoefficients { mass: 1.0, damping: 0.0, stiffness: 0.0 }),
+            ("C", TangentCoefficients { mass: 0.0, damping: 1.0, stiffness: 0.0 }),
+            ("K", TangentCoefficients { mass: 0.0, damping: 0.0, stiffness: 1.0 }),
+        ];
+        for (name, c) in pieces {
+            let dense = matrix(c);
+            let scale = dense.amax();
+            for j in 0..n {
+                // M a and C v are linear: a large step avoids cancellation against the
+                // ~1e2 N elastic forces of the deformed state.
+                let h = if name == "K" { 1e-7 } else { 1e-2 };
+                let (mut xp, mut xm) = (vec![0.0; n], vec![0.0; n]);
+                xp[j] = h;
+                xm[j] = -h;
+                let (rp, rm) = match name {
+                    "M" => (ma(&xp), ma(&xm)),
+                    "C" => {
+                        let (vp, vm): (Vec<f64>, Vec<f64>) =
+                            (0..n).map(|i| (v[i] + xp[i], v[i] + xm[i])).unzip();
+                        (f(&q, &vp), f(&q, &vm))
+                    }
+                    _ => {
+                        let (qp, qm): (Vec<f64>, Vec<f64>) =
+                            (0..n).map(|i| (q[i] + xp[i], q[i] + xm[i])).unzip();
+                        (f(&qp, &v), f(&qm, &v))
+                    }
+                };
+                for i in 0..n {
+                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - dense[(i, j)]).abs() < 1e-6 * scale,
+                        "beam::model: Newton matrix piece {name} [{i}][{j}] = {} vs FD {fd}",
+                        dense[(i, j)]
+                    );
+                }
+            }
+        }
+    }
+
     #[test]
     fn excitation_is_active_on_its_window() {
         let mut m = cantilever(4);
