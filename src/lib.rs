@@ -6,7 +6,7 @@
 //!
 //! - a nonlinear 2D ANCF cable beam ([`beam`], paper §2.1),
 //! - a 3D unsteady vortex lattice with a free wake ([`aero`], paper §2.2),
-//! - the piezoelectric patch and its circuit (paper §2.3),
+//! - the piezoelectric patch and its circuit ([`piezo`], paper §2.3),
 //!
 //! and ships as an FMI 2.0 co-simulation FMU.
 //!
@@ -22,5 +22,7 @@
 pub mod aero;
 pub mod beam;
 pub mod config;
+pub mod coupled;
+pub mod piezo;
 
 pub use config::HarvesterConfig;

@@ -1,0 +1,3 @@
+//! The coupled aero–structure–electric harvester (paper §2.4, Fig. 6).
+
+pub mod monitor;

@@ -1,0 +1,3 @@
+//! The piezoelectric patch and the circuit across it (paper §2.3, Eqs. 6–13).
+
+pub mod circuit;
