@@ -294,6 +294,17 @@ impl BorderedBandMatrix {
     pub fn band_mut(&mut self) -> &mut BandMatrix {
         &mut self.a
     }
+
+    /// Entry (i, j) of the whole matrix (0 outside the band block's band).
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        let n = self.a.n;
+        match (i < n, j < n) {
+            (true, true) => self.a.get(i, j),
+            (true, false) => self.b[(i, j - n)],
+            (false, true) => self.c[(i - n, j)],
+            (false, false) => self.d[(i - n, j - n)],
+        }
+    }
 }
 
 impl MatrixAdd for BorderedBandMatrix {

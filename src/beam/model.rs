@@ -343,6 +343,22 @@ impl BeamModel {
         }
     }
 
+    /// Adds Sᵀ(X) f, the generalised force of a point force f = (f_x, f_z) \[N\] at
+    /// material point X, into the free-coordinate vector `out` (paper Eq. 5).
+    pub fn add_point_load(&self, x: f64, f: [f64; 2], out: &mut [f64]) {
+        let (i, xl) = self.locate(x);
+        self.add_point_force(i, xl, f, out);
+    }
+
+    /// Velocity ṙ(X) = S(X) ė of the material point X, from the free velocities `v`
+    /// (fixed coordinates have zero rate).
+    pub fn velocity(&self, v: &[f64], x: f64) -> [f64; 2] {
+        let (i, xl) = self.locate(x);
+        let g = &self.gather[i];
+        let ev: Vec8 = std::array::from_fn(|k| if g[k] == FIXED { 0.0 } else { v[g[k]] });
+        shape::apply(&shape::n(xl, self.elements[i].length), &ev)
+    }
+
     /// Generalised force of a dead point force f = (f_x, f_z) \[N\] at material
     /// point X: Sᵀ(X) f (paper Eq. 5).
     pub fn point_load(&self, x: f64, f: [f64; 2]) -> Vec<f64> {

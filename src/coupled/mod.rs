@@ -1,3 +1,4 @@
 //! The coupled aero–structure–electric harvester (paper §2.4, Fig. 6).
 
 pub mod monitor;
+pub mod system;

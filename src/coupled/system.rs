@@ -1,0 +1,246 @@
+//! The monolithic structure + charge system: the beam's coordinates followed by the
+//! (scaled) patch charge, as one [`SecondOrderSystem`] for the generalised-α
+//! integrator (paper Eqs. 3 and 12–13, circuit of [`crate::piezo::circuit`]).
+//!
+//! Unknowns q = [e_free, ξ] with ξ = Q/Q_s, Q_s = C^S·(1 V), so that ξ is the
+//! open-circuit-free voltage Q/C^S in volts. Rows:
+//!
+//! ```text
+//! beam:    M ë + C ė + F_elastic(e) − Q ∂V_p/∂e = F_ext + F_aero          (Eq. 3)
+//! charge:  F_s τ [ξ̇ + (G/C^S)(Q_s ξ − C^S V_p(e))/Q_s]   = 0   (R ∥ r load)
+//!          F_s   [ξ − (V_p(e) + V_ext)/(1 V)]             = 0   (external port)
+//! ```
+//!
+//! The charge row has zero mass (a first-order equation inside the second-order
+//! scheme, Arnold & Brüls 2007). It is scaled by a force F_s = EI/L² and the time
+//! step τ so that its residual is in newtons, of the size of the beam's, and
+//! Newton's relative test treats both blocks alike.
+//!
+//! The aerodynamic load enters as a generalised force vector frozen during one
+//! trial step (strong coupling converges it by sub-iterations,
+//! [`super::harvester`]).
+
+use crate::beam::dynamics::{SecondOrderSystem, TangentCoefficients};
+use crate::beam::linalg::{BorderedBandMatrix, MatrixAdd};
+use crate::beam::model::BeamModel;
+use crate::piezo::circuit::{Circuit, parallel_conductance};
+use crate::piezo::patch::Patch;
+
+/// Volt scale of the charge unknown: ξ = Q / (C^S · 1 V).
+pub const VOLT: f64 = 1.0;
+
+/// Beam + charge, with a frozen aerodynamic load.
+pub struct HarvesterSystem<'a> {
+    /// The beam (with damping and start-up loads).
+    pub beam: &'a BeamModel,
+    /// The patch, if any (then the charge is the last unknown).
+    pub patch: Option<&'a Patch>,
+    /// What is connected to the electrodes.
+    pub circuit: Circuit,
+    /// The generalised aerodynamic force on the beam's free coordinates (frozen).
+    pub aero: &'a [f64],
+    /// Force scale F_s [N] of the charge row.
+    pub force_scale: f64,
+    /// Time scale τ [s] of the charge row (the time step).
+    pub time_scale: f64,
+}
+
+impl<'a> HarvesterSystem<'a> {
+    /// The charge scale Q_s = C^S · 1 V [C] (1 if there is no patch).
+    pub fn charge_scale(&self) -> f64 {
+        self.patch.map_or(1.0, |p| p.capacitance * VOLT)
+    }
+
+    /// Number of beam unknowns.
+    pub fn beam_dim(&self) -> usize {
+        self.beam.dim()
+    }
+}
+
+impl SecondOrderSystem for HarvesterSystem<'_> {
+    type Matrix = BorderedBandMatrix;
+
+    fn dim(&self) -> usize {
+        self.beam.dim() + usize::from(self.patch.is_some())
+    }
+
+    fn new_matrix(&self) -> BorderedBandMatrix {
+        let w = self.beam.bandwidth();
+        BorderedBandMatrix::zeros(self.beam.dim(), w, w, usize::from(self.patch.is_some()))
+    }
+
+    fn mass_times(&self, a: &[f64], out: &mut [f64]) {
+        let n = self.beam.dim();
+        self.beam.mass_times(&a[..n], &mut out[..n]);
+        if self.patch.is_some() {
+            out[n] = 0.0;
+        }
+    }
+
+    fn forces(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        f_int: &mut [f64],
+        f_ext: &mut [f64],
+        tangent: Option<(TangentCoefficients, &mut BorderedBandMatrix)>,
+    ) {
+        let n = self.beam.dim();
+        let Some(patch) = self.patch else {
+            match tangent {
+                Some((c, m)) => self.beam.forces(t, q, v, f_int, f_ext, Some((c, m.band_mut()))),
+                None => self.beam.forces(t, q, v, f_int, f_ext, None),
+            }
+            for (f, a) in f_ext.iter_mut().zip(self.aero) {
+                *f += a;
+            }
+            return;
+        };
+        let qs = self.charge_scale();
+        let xi = q[n];
+        let charge = qs * xi;
+        let (fi, fq) = f_int.split_at_mut(n);
+        let (fe, fqe) = f_ext.split_at_mut(n);
+        let mut grad = vec![0.0; n];
+        let vp;
+        match tangent {
+            Some((c, m)) => {
+                self.beam.forces(t, &q[..n], &v[..n], fi, fe, Some((c, m.band_mut())));
+                // −Q ∂²V_p/∂e² into the beam block (c_k scaled).
+                vp = patch.voltage_derivatives(
+                    self.beam,
+                    &q[..n],
+                    &mut grad,
+                    Some((-c.stiffness * charge, m.band_mut())),
+                );
+                let (dg_dxi, dg_dxidot, dg_dvp) = self.charge_row_derivatives(patch);
+                for (i, g) in grad.iter().enumerate() {
+                    // Beam rows: ∂(−Q ∂V_p/∂e)/∂ξ = −Q_s ∂V_p/∂e.
+                    m.add(i, n, -c.stiffness * qs * g);
+                    // Charge row: ∂g/∂V_p · ∂V_p/∂e.
+                    m.add(n, i, c.stiffness * dg_dvp * g);
+                }
+                m.add(n, n, c.stiffness * dg_dxi + c.damping * dg_dxidot);
+            }
+            None => {
+                self.beam.forces(t, &q[..n], &v[..n], fi, fe, None);
+                vp = patch.voltage_derivatives(self.beam, &q[..n], &mut grad, None);
+            }
+        }
+        for (f, g) in fi.iter_mut().zip(&grad) {
+            *f -= charge * g;
+        }
+        for (f, a) in fe.iter_mut().zip(self.aero) {
+            *f += a;
+        }
+        fq[0] = self.charge_row(patch, xi, v[n], vp);
+        fqe[0] = 0.0;
+    }
+
+    fn force_floor(&self) -> f64 {
+        self.beam.force_floor()
+    }
+}
+
+impl HarvesterSystem<'_> {
+    /// The charge row's residual at ξ, ξ̇ and V_p.
+    fn charge_row(&self, patch: &Patch, xi: f64, xi_dot: f64, vp: f64) -> f64 {
+        let (fs, tau) = (self.force_scale, self.time_scale);
+        match self.circuit {
+            Circuit::Resistive { load, leakage } => {
+                let g = parallel_conductance(load, leakage);
+                fs * tau * (xi_dot + g / patch.capacitance * (xi * VOLT - vp) / VOLT)
+            }
+            Circuit::External { terminal_voltage, .. } => fs * (xi - (vp + terminal_voltage) / VOLT),
+        }
+    }
+
+    /// (∂g/∂ξ, ∂g/∂ξ̇, ∂g/∂V_p) of the charge row.
+    fn charge_row_derivatives(&self, patch: &Patch) -> (f64, f64, f64) {
+        let (fs, tau) = (self.force_scale, self.time_scale);
+        match self.circuit {
+            Circuit::Resistive { load, leakage } => {
+                let g = parallel_conductance(load, leakage);
+                let k = fs * tau * g / patch.capacitance;
+                (k, fs * tau, -k / VOLT)
+            }
+            Circuit::External { .. } => (fs, 0.0, -fs / VOLT),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::beam::linalg::SystemMatrix;
+    use crate::beam::static_solver::{self, StaticSettings};
+    use crate::config::HarvesterConfig;
+
+    /// The whole Newton matrix c_m M + c_c C + c_k K of the coupled system against
+    /// finite differences of its residual, for both circuits.
+    #[test]
+    fn newton_matrix_matches_finite_differences() {
+        let cfg = HarvesterConfig::paper_default();
+        let mut beam = BeamModel::new(&cfg.beam, &cfg.patch);
+        beam.set_rayleigh(4.5, 1.3e-4);
+        let patch = Patch::from_config(&cfg, &beam).unwrap();
+        let n = beam.dim();
+        let qb = static_solver::deflect_point_to(&beam, beam.length(), 0.03, &StaticSettings::default())
+            .unwrap()
+            .q;
+        let aero = vec![0.0; n];
+        for circuit in [
+            Circuit::Resistive { load: 1e6, leakage: 4e8 },
+            Circuit::External { terminal_voltage: 0.7, leakage: 4e8 },
+        ] {
+            let sys = HarvesterSystem {
+                beam: &beam,
+                patch: Some(&patch),
+                circuit,
+                aero: &aero,
+                force_scale: 0.025,
+                time_scale: 1e-4,
+            };
+            let mut q = qb.clone();
+            q.push(3.0);
+            let v: Vec<f64> = (0..=n).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
+            let c = TangentCoefficients { mass: 0.0, damping: 0.0, stiffness: 1.0 };
+            let cd = TangentCoefficients { mass: 0.0, damping: 1.0, stiffness: 0.0 };
+            let residual = |q: &[f64], v: &[f64]| {
+                let (mut fi, mut fe) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                sys.forces(0.0, q, v, &mut fi, &mut fe, None);
+                fi.iter().zip(&fe).map(|(a, b)| a - b).collect::<Vec<f64>>()
+            };
+            for (coef, wrt_v) in [(c, false), (cd, true)] {
+                let mut m = sys.new_matrix();
+                m.set_zero();
+                let (mut fi, mut fe) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                sys.forces(0.0, &q, &v, &mut fi, &mut fe, Some((coef, &mut m)));
+                let dense = dense_of(&mut m, n + 1);
+                let scale = dense.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
+                for j in 0..=n {
+                    let d = if j == n { 1e-4 } else { 1e-7 };
+                    let (mut p, mut mm) = if wrt_v { (v.clone(), v.clone()) } else { (q.clone(), q.clone()) };
+                    p[j] += d;
+                    mm[j] -= d;
+                    let (rp, rm) =
+                        if wrt_v { (residual(&q, &p), residual(&q, &mm)) } else { (residual(&p, &v), residual(&mm, &v)) };
+                    for i in 0..=n {
+                        let fd = (rp[i] - rm[i]) / (2.0 * d);
+                        assert!(
+                            (fd - dense[i][j]).abs() <= 1e-6 * scale,
+                            "coupled::system: d r[{i}]/d {}[{j}] = {fd} vs {} ({circuit:?})",
+                            if wrt_v { "v" } else { "q" },
+                            dense[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    fn dense_of(m: &mut BorderedBandMatrix, n: usize) -> Vec<Vec<f64>> {
+        (0..n).map(|i| (0..n).map(|j| m.get(i, j)).collect()).collect()
+    }
+}
