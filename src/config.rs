@@ -303,6 +303,12 @@ pub struct AeroConfig {
     pub free_wake: bool,
     /// Use the mid-span symmetry plane (half the unknowns; exact without torsion).
     pub symmetric: bool,
+    /// Cap on the wake rows of an evaluation [-] (committed rows + the newly shed
+    /// one). The wake is truncated at `wake_length`; this cap also bounds memory and
+    /// cost when rows pile up at the trailing edge (U → 0). 400 rows is about 3× the
+    /// paper's 130 (0.195 m at 15 m/s, Δt = 1e-4 s): the length rule governs down to
+    /// U ≈ 4.9 m/s at Δt = 1e-4 s.
+    pub max_wake_rows: usize,
 }
 
 impl Default for AeroConfig {
@@ -322,6 +328,7 @@ impl AeroConfig {
             core_radius: 0.05,
             free_wake: true,
             symmetric: true,
+            max_wake_rows: 400,
         }
     }
 }

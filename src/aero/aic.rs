@@ -1,0 +1,226 @@
+//! The aerodynamic influence coefficient matrix A of paper Eq. (4): A_tu is the normal
+//! velocity at collocation point t induced by ring u of unit strength, rebuilt from the
+//! deformed geometry at every evaluation.
+//!
+//! Rings are split into unique segments (see [`super::wake`]); with S(k, j) the
+//! spanwise segment on ring line k (corner j → j+1), C(k, j) the streamwise bound
+//! segment of row k at corner j, and Cₛ(j), Sₛ(j) the streamwise and far spanwise
+//! segments of the newly shed wake row, all of unit strength and projected on the
+//! target normal,
+//!
+//! ring (k, j) = S(k, j) − S(k+1, j) + C(k, j+1) − C(k, j)                 (k < M−1)
+//! ring (M−1, j) = S(M−1, j) + C(M−1, j+1) − C(M−1, j) + Cₛ(j+1) − Cₛ(j) − Sₛ(j)
+//!
+//! (the trailing line's spanwise segment cancels with the shed row's: Kutta).
+//!
+//! # Exact structure
+//! - **Spanwise translation invariance.** The surface is extruded along y; with
+//!   uniform spanwise spacing the influence of a bound segment on a collocation point
+//!   depends only on the chordwise indices and the spanwise offset i − j. The bound
+//!   part is then computed from tables of 2N − 1 (spanwise) and 2N (streamwise)
+//!   offsets per chordwise pair: (4N − 1) M² kernel evaluations instead of
+//!   M N (M(2N + 1)) (block-Toeplitz; 1/N of the direct work, up to rounding).
+//! - **Mid-span symmetry.** Without torsion the flow is symmetric about y = 0:
+//!   Γ(k, N−1−j) = Γ(k, j). The half model keeps the rings j ≥ ⌊N/2⌋ as unknowns and
+//!   collocation points in that half, and adds to each ring its mirror image:
+//!   A_half[t][(k, j)] = A[t][(k, j)] + A[t][(k, N−1−j)] (once for the middle ring of
+//!   an odd N).
+
+use rayon::prelude::*;
+
+use super::kernel::{self, Segments};
+
+/// Which panels are unknowns / targets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Layout {
+    pub m: usize,
+    pub n: usize,
+    /// First spanwise panel of the modelled half (0 for the full model).
+    pub j0: usize,
+}
+
+impl Layout {
+    pub fn new(m: usize, n: usize, symmetric: bool) -> Self {
+        Self { m, n, j0: if symmetric { n / 2 } else { 0 } }
+    }
+
+    /// Spanwise panels per chordwise row in the model.
+    pub fn nh(&self) -> usize {
+        self.n - self.j0
+    }
+
+    /// Unknowns (= targets).
+    pub fn size(&self) -> usize {
+        self.m * self.nh()
+    }
+
+    /// (k, j) of unknown / target t.
+    pub fn kj(&self, t: usize) -> (usize, usize) {
+        (t / self.nh(), self.j0 + t % self.nh())
+    }
+
+    /// Mirror panel of j.
+    pub fn mirror(&self, j: usize) -> usize {
+        self.n - 1 - j
+    }
+}
+
+/// Unit-strength bound segment influences (normal velocity) on the targets.
+pub(crate) enum BoundInfluence {
+    /// Tables TS[k][l][d + N − 1], d = i − j ∈ [−(N−1), N−1], and
+    /// TC[k][l][d + N], d ∈ [−N, N−1].
+    Toeplitz { ts: Vec<f64>, tc: Vec<f64> },
+    /// Rows per target: spanwise S(k, j) at k N + j, then streamwise C(k, j) at
+    /// M N + k (N+1) + j.
+    Direct { rows: Vec<f64>, width: usize },
+}
+
+impl BoundInfluence {
+    /// Block-Toeplitz tables from template segments. `line` are the ring lines (x, z),
+    /// `colloc`/`normal` the collocation points and normals (x, z), `dy` the uniform
+    /// spanwise panel width.
+    pub fn toeplitz(
+        line: &[[f64; 2]],
+        colloc: &[[f64; 2]],
+        normal: &[[f64; 2]],
+        dy: f64,
+        n: usize,
+        rc: f64,
+    ) -> Self {
+        let m = colloc.len();
+        let ws = 2 * n - 1;
+        let wc = 2 * n;
+        // Template segments: spanwise at y ∈ [0, dy] on lines 0..M−1, streamwise at y = 0.
+        let mut segs = Segments::new(rc);
+        for l in &line[..m] {
+            segs.push([l[0], 0.0, l[1]], [l[0], dy, l[1]], 1.0);
+        }
+        for k in 0..m {
+            segs.push([line[k][0], 0.0, line[k][1]], [line[k + 1][0], 0.0, line[k + 1][1]], 1.0);
+        }
+        segs.pad();
+        // Per target line l and offset: one row over the 2M template segments.
+        let per_l: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
+            .into_par_iter()
+            .map(|l| {
+                let nrm = [normal[l][0], 0.0, normal[l][1]];
+                let mut row = vec![0.0; 2 * m];
+                let mut ts = vec![0.0; m * ws];
+                let mut tc = vec![0.0; m * wc];
+                for di in 0..wc {
+                    let d = di as f64 - n as f64; // −N..N−1
+                    let p = [colloc[l][0], (d + 0.5) * dy, colloc[l][1]];
+                    kernel::unit_normal_influences(&segs, p, nrm, &mut row);
+                    for k in 0..m {
+                        if di >= 1 {
+                            ts[k * ws + di - 1] = row[k];
+                        }
+                        tc[k * wc + di] = row[m + k];
+                    }
+                }
+                (ts, tc)
+            })
+            .collect();
+        let mut ts = vec![0.0; m * m * ws];
+        let mut tc = vec![0.0; m * m * wc];
+        for (l, (a, b)) in per_l.iter().enumerate() {
+            for k in 0..m {
+                ts[(k * m + l) * ws..(k * m + l + 1) * ws].copy_from_slice(&a[k * ws..(k + 1) * ws]);
+                tc[(k * m + l) * wc..(k * m + l + 1) * wc].copy_from_slice(&b[k * wc..(k + 1) * wc]);
+            }
+        }
+        BoundInfluence::Toeplitz { ts, tc }
+    }
+
+    /// Direct evaluation of every bound segment on every target.
+    pub fn direct(line: &[[f64; 2]], y: &[f64], targets: &[[f64; 3]], normals: &[[f64; 3]], rc: f64) -> Self {
+        let m = line.len() - 1;
+        let n = y.len() - 1;
+        let mut segs = Segments::new(rc);
+        for l in &line[..m] {
+            for j in 0..n {
+                segs.push([l[0], y[j], l[1]], [l[0], y[j + 1], l[1]], 1.0);
+            }
+        }
+        for k in 0..m {
+            for &yj in y {
+                segs.push([line[k][0], yj, line[k][1]], [line[k + 1][0], yj, line[k + 1][1]], 1.0);
+            }
+        }
+        segs.pad();
+        let width = segs.len();
+        let mut rows = vec![0.0; targets.len() * width];
+        rows.par_chunks_mut(width).enumerate().for_each(|(t, row)| {
+            kernel::unit_normal_influences(&segs, targets[t], normals[t], row);
+        });
+        BoundInfluence::Direct { rows, width }
+    }
+
+    #[inline]
+    fn s(&self, lay: &Layout, t: usize, l: usize, i: usize, k: usize, j: usize) -> f64 {
+        match self {
+            BoundInfluence::Toeplitz { ts, .. } => {
+                let ws = 2 * lay.n - 1;
+                ts[(k * lay.m + l) * ws + (i + lay.n - 1 - j)]
+            }
+            BoundInfluence::Direct { rows, width } => rows[t * width + k * lay.n + j],
+        }
+    }
+
+    #[inline]
+    fn c(&self, lay: &Layout, t: usize, l: usize, i: usize, k: usize, j: usize) -> f64 {
+        match self {
+            BoundInfluence::Toeplitz { tc, .. } => {
+                let wc = 2 * lay.n;
+                tc[(k * lay.m + l) * wc + (i + lay.n - j)]
+            }
+            BoundInfluence::Direct { rows, width } => rows[t * width + lay.m * lay.n + k * (lay.n + 1) + j],
+        }
+    }
+}
+
+/// Assembles the (half or full) AIC, row-major T × T. `shed` holds, per target,
+/// the unit normal influences of the shed row's segments: Cₛ(0..=N) then Sₛ(0..N).
+pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64]) -> Vec<f64> {
+    let size = lay.size();
+    let (m, n) = (lay.m, lay.n);
+    let sw = 2 * n + 1;
+    let mut a = vec![0.0; size * size];
+    a.par_chunks_mut(size).enumerate().for_each(|(t, row)| {
+        let (l, i) = lay.kj(t);
+        let sh = &shed[t * sw..(t + 1) * sw];
+        let ring = |k: usize, j: usize| -> f64 {
+            let mut v =
+                bound.s(lay, t, l, i, k, j) + bound.c(lay, t, l, i, k, j + 1) - bound.c(lay, t, l, i, k, j);
+            if k + 1 < m {
+                v -= bound.s(lay, t, l, i, k + 1, j);
+            } else {
+                v += sh[j + 1] - sh[j] - sh[n + 1 + j];
+            }
+            v
+        };
+        for (u, r) in row.iter_mut().enumerate() {
+            let (k, j) = lay.kj(u);
+            let jm = lay.mirror(j);
+            *r = if lay.j0 > 0 && jm != j { ring(k, j) + ring(k, jm) } else { ring(k, j) };
+        }
+    });
+    a
+}
+
+/// LU factorisation of the row-major square matrix `a` (faer, partial pivoting,
+/// sequential: deterministic).
+pub(crate) fn factor(a: &[f64], size: usize) -> faer::linalg::solvers::PartialPivLu<f64> {
+    let mat = faer::Mat::<f64>::from_fn(size, size, |r, c| a[r * size + c]);
+    mat.partial_piv_lu()
+}
+
+/// Solves with a factorisation, in place.
+pub(crate) fn solve(lu: &faer::linalg::solvers::PartialPivLu<f64>, rhs: &mut [f64]) {
+    use faer::linalg::solvers::Solve;
+    let mut b = faer::Mat::<f64>::from_fn(rhs.len(), 1, |r, _| rhs[r]);
+    lu.solve_in_place(b.as_mut());
+    for (r, v) in rhs.iter_mut().enumerate() {
+        *v = b[(r, 0)];
+    }
+}
