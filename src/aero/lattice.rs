@@ -157,6 +157,7 @@ impl Lattice {
         let te = kin.position[m];
         let last = kin.position[m - 1];
         g.line.push([te[0] + (te[0] - last[0]) / 3.0, te[1] + (te[1] - last[1]) / 3.0]);
+        g.te = te;
         g.colloc.clear();
         g.colloc_vel.clear();
         g.normal.clear();
@@ -225,6 +226,8 @@ pub(crate) struct Geometry {
     pub tangent: Vec<[f64; 2]>,
     /// Ring chord lengths Δc.
     pub dc: Vec<f64>,
+    /// The trailing edge (x, z) (material point s = c).
+    pub te: [f64; 2],
 }
 
 #[cfg(test)]

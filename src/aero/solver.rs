@@ -92,6 +92,7 @@ pub struct Uvlm {
     wake_length: f64,
     max_wake_rows: usize,
     free_wake: bool,
+    direct_aic: bool,
     state: AeroState,
     work: Work,
 }
@@ -118,6 +119,7 @@ impl Uvlm {
             wake_length: aero.wake_length,
             max_wake_rows: aero.max_wake_rows,
             free_wake: aero.free_wake,
+            direct_aic: false,
             state: AeroState::initial(m, n),
             work: Work::default(),
         })
@@ -171,9 +173,19 @@ impl Uvlm {
         self.work.key.clear();
     }
 
-    /// Wake rows in an evaluation from the committed state: committed rows + the shed row.
+    /// Forces the direct assembly of the bound AIC (every segment on every target)
+    /// even for uniform spanwise spacing, where the block-Toeplitz construction is used
+    /// by default. For verification; results agree to rounding.
+    pub fn set_direct_aic(&mut self, direct: bool) {
+        self.direct_aic = direct;
+        self.work.key.clear();
+    }
+
+    /// Committed wake rows, i.e. free rows in the next evaluation (not counting the
+    /// short attached row between the lattice's trailing line and the newest shed
+    /// line).
     pub fn wake_rows(&self) -> usize {
-        self.state.row_count() + 1
+        self.state.row_count()
     }
 
     /// Kernel evaluation counts of the last evaluate and commit.
@@ -238,7 +250,8 @@ impl Uvlm {
         let y = lat.y();
         let rc = lat.core_radius();
 
-        // Trailing line and the (convected) committed wake lines at t_{n+1}.
+        // Lattice trailing line, the newest shed line and the convected committed
+        // wake lines at t_{n+1} (see the `wake` module for the conventions).
         w.te_line.clear();
         for &yj in y {
             w.te_line.push([g.line[m][0], yj, g.line[m][1]]);
@@ -255,17 +268,16 @@ impl Uvlm {
                 committed_rows = 0;
             }
             Mode::Unsteady { dt, .. } => {
-                if self.state.lines.is_empty() {
-                    for p in &w.te_line {
-                        w.wake_lines.push([p[0] + dt * fs[0], p[1] + dt * fs[1], p[2] + dt * fs[2]]);
-                    }
-                    committed_rows = 0;
-                } else {
-                    for (p, v) in self.state.lines.iter().zip(&self.state.line_velocity) {
-                        w.wake_lines.push([p[0] + dt * v[0], p[1] + dt * v[1], p[2] + dt * v[2]]);
-                    }
-                    committed_rows = self.state.row_count();
+                let te = g.te;
+                let h = wake::SHED_FRACTION * dt;
+                for (j, &yj) in y.iter().enumerate() {
+                    let v = self.state.te_velocity.get(j).copied().unwrap_or(fs);
+                    w.wake_lines.push([te[0] + h * v[0], yj + h * v[1], te[1] + h * v[2]]);
                 }
+                for (p, v) in self.state.lines.iter().zip(&self.state.line_velocity) {
+                    w.wake_lines.push([p[0] + dt * v[0], p[1] + dt * v[1], p[2] + dt * v[2]]);
+                }
+                committed_rows = self.state.row_count();
             }
         }
 
@@ -319,7 +331,7 @@ impl Uvlm {
                     dot(w.shed_unit[q], w.normals[t])
                 })
                 .collect();
-            let bound = if lat.is_uniform() {
+            let bound = if lat.is_uniform() && !self.direct_aic {
                 w.counts.evaluate += (m * 2 * n * 2 * m) as u64;
                 BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc)
             } else {
@@ -478,23 +490,20 @@ impl Uvlm {
         let (m, n) = (lay.m, lay.n);
         let c = n + 1;
         let st = &mut self.state;
-        // New lines and strengths.
-        let mut lines = Vec::with_capacity(w.te_line.len() + w.wake_lines.len());
-        lines.extend_from_slice(&w.te_line);
-        lines.extend_from_slice(&w.wake_lines);
+        // New lines [W_new, W_1', …] and strengths [Γ_TE, γ₀, …], truncated.
+        let mut lines = w.wake_lines.clone();
         let gte = &w.gamma[(m - 1) * n..m * n];
         let mut wg = Vec::with_capacity(gte.len() + st.wake_gamma.len());
         wg.extend_from_slice(gte);
-        if !st.lines.is_empty() {
-            wg.extend_from_slice(&st.wake_gamma);
-        }
-        let keep = wake::truncate(&lines, c, self.wake_length, self.max_wake_rows);
+        wg.extend_from_slice(&st.wake_gamma);
+        let keep = wake::truncate(&lines, c, w.geom.te[0], self.wake_length, self.max_wake_rows);
         lines.truncate(keep * c);
-        wg.truncate((keep - 1) * n);
+        wg.truncate(keep * n);
 
-        // Velocities of the wake points.
+        // Velocities of the wake points and of the trailing-edge points.
         let fs = w.freestream;
         let mut vel = vec![fs; lines.len()];
+        let mut te_vel = vec![fs; c];
         w.counts.commit = 0;
         if self.free_wake {
             let g = &w.geom;
@@ -518,20 +527,29 @@ impl Uvlm {
                     );
                 }
             }
-            wake::push_sheet(&mut segs, &lines, &wg, n, Some(gte));
+            // The sheet from the lattice's trailing line: shed row + committed rows.
+            let mut sheet = Vec::with_capacity(w.te_line.len() + lines.len());
+            sheet.extend_from_slice(&w.te_line);
+            sheet.extend_from_slice(&lines);
+            wake::push_sheet(&mut segs, &sheet, &wg, n, Some(gte));
             segs.pad();
-            // Targets: the modelled half of each line (corners j ≥ ⌈N/2⌉), or all.
+            // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
+            // of each wake line, or all corners.
             let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };
+            let hw = c - jc;
             let nl = lines.len() / c;
-            let mut tp = Vec::with_capacity(nl * (c - jc));
+            let mut tp = Vec::with_capacity((nl + 1) * hw);
+            for &yj in &y[jc..] {
+                tp.push([g.te[0], yj, g.te[1]]);
+            }
             for r in 0..nl {
                 tp.extend_from_slice(&lines[r * c + jc..(r + 1) * c]);
             }
             let mut tv = vec![[0.0; 3]; tp.len()];
             kernel::induced_velocities(&segs, &tp, &mut tv);
             w.counts.commit = (tp.len() * segs.len()) as u64;
-            let hw = c - jc;
-            for r in 0..nl {
+            for r in 0..=nl {
+                let dst = if r == 0 { &mut te_vel[..] } else { &mut vel[(r - 1) * c..r * c] };
                 for (q, v) in tv[r * hw..(r + 1) * hw].iter().enumerate() {
                     let j = jc + q;
                     let mut u = [fs[0] + v[0], fs[1] + v[1], fs[2] + v[2]];
@@ -539,14 +557,15 @@ impl Uvlm {
                         if 2 * j == n {
                             u[1] = 0.0;
                         }
-                        vel[r * c + (n - j)] = [u[0], -u[1], u[2]];
+                        dst[n - j] = [u[0], -u[1], u[2]];
                     }
-                    vel[r * c + j] = u;
+                    dst[j] = u;
                 }
             }
         }
         st.lines = lines;
         st.line_velocity = vel;
+        st.te_velocity = te_vel;
         st.wake_gamma = wg;
         std::mem::swap(&mut st.gamma_prev, &mut st.gamma);
         st.gamma.clone_from(&w.gamma);
@@ -566,4 +585,213 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 #[inline]
 fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SpanwiseSpacing;
+
+    fn config(m: usize, n: usize, symmetric: bool, free_wake: bool) -> (AeroConfig, FluidConfig) {
+        let mut a = AeroConfig::paper_default();
+        a.panels_chordwise = m;
+        a.panels_spanwise = n;
+        a.symmetric = symmetric;
+        a.free_wake = free_wake;
+        (a, FluidConfig::paper_default())
+    }
+
+    /// A bending, plunging surface: z = h(t) + q(t) s², with velocities.
+    fn bending(st: &[f64], t: f64) -> Kinematics {
+        let (h, hd) = (0.004 * (90.0 * t).sin(), 0.004 * 90.0 * (90.0 * t).cos());
+        let (q, qd) = (0.6 * (60.0 * t).sin(), 0.6 * 60.0 * (60.0 * t).cos());
+        Kinematics::from_fn(st, |s| ([s, h + q * s * s], [0.0, hd + qd * s * s]))
+    }
+
+    fn run(u: &mut Uvlm, steps: usize, dt: f64) -> Vec<Loads> {
+        let st = u.stations().to_vec();
+        let mut out = Vec::new();
+        for i in 1..=steps {
+            let kin = bending(&st, i as f64 * dt);
+            out.push(u.evaluate(&kin, [15.0, 0.0, 0.0], dt).unwrap().clone());
+            u.commit().unwrap();
+        }
+        out
+    }
+
+    fn rel(a: &[f64], b: &[f64]) -> f64 {
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    }
+
+    fn flat(f: &[[f64; 3]]) -> Vec<f64> {
+        f.iter().flat_map(|v| v.iter().copied()).collect()
+    }
+
+    #[test]
+    fn half_model_equals_full_model() {
+        for n in [4, 5] {
+            let (a, f) = config(6, n, true, true);
+            let mut half = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+            let (a, f) = config(6, n, false, true);
+            let mut full = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+            let lh = run(&mut half, 6, 1e-4);
+            let lf = run(&mut full, 6, 1e-4);
+            for (x, y) in lh.iter().zip(&lf) {
+                let e = rel(&x.gamma, &y.gamma).max(rel(&flat(&x.force), &flat(&y.force)));
+                assert!(e < 1e-12, "aero::aic (symmetry): half vs full model, N = {n}: {e:e}");
+            }
+            let e = rel(&flat(&half.state().lines), &flat(&full.state().lines));
+            assert!(e < 1e-12, "aero::solver (symmetry): wake geometry half vs full, N = {n}: {e:e}");
+        }
+    }
+
+    #[test]
+    fn toeplitz_equals_direct() {
+        let (a, f) = config(5, 6, false, true);
+        let mut t = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let mut d = t.clone();
+        d.set_direct_aic(true);
+        let lt = run(&mut t, 3, 1e-4);
+        let ld = run(&mut d, 3, 1e-4);
+        for (x, y) in lt.iter().zip(&ld) {
+            let e = rel(&x.gamma, &y.gamma);
+            assert!(e < 1e-12, "aero::aic (Toeplitz): Toeplitz vs direct AIC: {e:e}");
+        }
+    }
+
+    #[test]
+    fn restored_state_continues_bit_identically() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        run(&mut u, 3, 1e-4);
+        let saved = serde_json::to_string(u.state()).unwrap();
+        let mut v = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        v.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
+        assert_eq!(u.state(), v.state(), "aero::wake: state does not round-trip through serde");
+        let st = u.stations().to_vec();
+        for i in 4..7 {
+            let kin = bending(&st, i as f64 * 1e-4);
+            let a1 = u.evaluate(&kin, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+            let a2 = v.evaluate(&kin, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+            assert_eq!(a1, a2, "aero::solver: restored state diverges");
+            u.commit().unwrap();
+            v.commit().unwrap();
+        }
+        assert_eq!(u.state(), v.state());
+    }
+
+    #[test]
+    fn evaluate_is_repeatable_and_commit_needs_it() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        assert!(u.commit().is_err(), "aero::solver: commit without evaluation");
+        run(&mut u, 2, 1e-4);
+        let before = u.state().clone();
+        let st = u.stations().to_vec();
+        let k1 = bending(&st, 3e-4);
+        let k2 = bending(&st, 3.3e-4);
+        let l1 = u.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let _ = u.evaluate(&k2, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let l1b = u.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        assert_eq!(l1, l1b, "aero::solver: evaluate depends on earlier trial evaluations");
+        assert_eq!(&before, u.state(), "aero::solver: evaluate changed the committed state");
+        // A fresh instance (no cache) gives the same bits.
+        let mut w = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        w.set_state(before).unwrap();
+        assert_eq!(
+            &l1,
+            w.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap(),
+            "aero::solver: cache changes results"
+        );
+    }
+
+    #[test]
+    fn section_forces_sum_to_total() {
+        let (a, f) = config(4, 5, false, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let l = run(&mut u, 2, 1e-4).pop().unwrap();
+        let sf = l.section_forces();
+        let (sx, sz) = sf.iter().fold((0.0, 0.0), |(x, z), f| (x + f[0], z + f[1]));
+        assert!(
+            (sx - l.total[0]).abs() < 1e-12 * l.total[2].abs()
+                && (sz - l.total[2]).abs() < 1e-12 * l.total[2].abs()
+        );
+        assert_eq!(l.station, u.lattice().load_stations());
+    }
+
+    #[test]
+    fn still_air_and_vacuum() {
+        // U = 0: a plunging plate sheds a wake; the row cap bounds it.
+        let (mut a, f) = config(4, 4, true, true);
+        a.max_wake_rows = 7;
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let st = u.stations().to_vec();
+        for i in 1..=12 {
+            let t = i as f64 * 1e-3;
+            let kin =
+                Kinematics::rigid_plate(&st, 0.01 * (50.0 * t).sin(), 0.5 * (50.0 * t).cos(), 0.0, 0.0, 0.0);
+            let l = u.evaluate(&kin, [0.0; 3], 1e-3).unwrap();
+            assert!(l.total.iter().all(|v| v.is_finite()), "aero::solver: non-finite loads in still air");
+            u.commit().unwrap();
+        }
+        assert_eq!(u.wake_rows(), 7, "aero::wake: row cap at U = 0");
+        assert!(
+            u.state().wake_gamma.iter().any(|g| g.abs() > 0.0),
+            "aero::solver: no vorticity shed in still air"
+        );
+        assert!(u.loads().total[2].abs() > 0.0);
+        // Density 0: zero loads, same circulation.
+        let (a, mut f) = config(4, 4, true, true);
+        let mut air = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        f.density = 0.0;
+        let mut vac = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let la = run(&mut air, 2, 1e-4).pop().unwrap();
+        let lv = run(&mut vac, 2, 1e-4).pop().unwrap();
+        assert!(lv.force.iter().all(|f| *f == [0.0; 3]), "aero::loads: density 0 gives loads");
+        assert_eq!(la.gamma, lv.gamma);
+    }
+
+    #[test]
+    fn thread_count_does_not_change_bits() {
+        let (a, f) = config(6, 6, true, true);
+        let go = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+                let l = run(&mut u, 4, 1e-4);
+                (l, u.state().clone())
+            })
+        };
+        let (l1, s1) = go(1);
+        let (l2, s2) = go(2);
+        assert_eq!(l1, l2, "aero::kernel: loads depend on the thread count");
+        assert_eq!(s1, s2, "aero::kernel: wake depends on the thread count");
+    }
+
+    #[test]
+    fn cosine_spacing_runs_direct() {
+        let (mut a, f) = config(4, 6, true, false);
+        a.spanwise_spacing = SpanwiseSpacing::Cosine;
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let l = run(&mut u, 2, 1e-4).pop().unwrap();
+        assert!(l.total[2].is_finite());
+    }
+
+    #[test]
+    fn frozen_wake_influence_is_explicit() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        run(&mut u, 3, 1e-4);
+        let mut v = u.clone();
+        let st = u.stations().to_vec();
+        let (k1, k2) = (bending(&st, 4e-4), bending(&st, 4.2e-4));
+        u.evaluate_with(&k1, [15.0, 0.0, 0.0], 1e-4, WakeInfluence::FrozenWithinStep).unwrap();
+        let frozen =
+            u.evaluate_with(&k2, [15.0, 0.0, 0.0], 1e-4, WakeInfluence::FrozenWithinStep).unwrap().clone();
+        let exact = v.evaluate(&k2, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let e = rel(&exact.gamma, &frozen.gamma);
+        assert!(e > 0.0 && e < 1e-2, "aero::solver: frozen wake influence error {e:e}");
+        assert!(u.work_counts().evaluate < v.work_counts().evaluate);
+    }
 }

@@ -2,23 +2,33 @@
 //! of a wake sheet, and the truncation rule.
 //!
 //! # Conventions
-//! The committed wake at time level n is a sheet of L + 1 spanwise lines Q₀ … Q_L
-//! of N + 1 points each (row-major: line r, corner j), with Q₀ the lattice's trailing
-//! line (Δs/4 behind the trailing edge) at t_n, and L rows of ring vortices, row r
-//! between Q_r and Q_{r+1} with strengths γ_r[j]. Each point also stores its velocity
-//! V at t_n (free stream + induced by the bound lattice and the wake; the free stream
-//! alone for a prescribed wake).
+//! The committed wake at time level n is a sheet of L spanwise lines W₁ … W_L of
+//! N + 1 points each (row-major: line r, corner j) and L rows of ring vortices with
+//! strengths γ₀ … γ_{L−1}; each point stores its velocity V at t_n (free stream +
+//! induced by the bound lattice and the wake; the free stream alone for a prescribed
+//! wake), as do the trailing-edge points (`te_velocity`).
 //!
-//! At the next evaluation (t_{n+1} = t_n + Δt) the lines are convected explicitly,
-//! Q_r' = Q_r + V Δt, and a new row is shed between the trial geometry's trailing line
-//! and Q₀'. Its strength is the trailing-edge panel's Γ at t_{n+1} (implicit Kutta
-//! condition: it is an unknown of the solve, so the trailing line's spanwise segment
-//! carries exactly zero circulation). On the first step, with no committed wake,
-//! Q₀' is the trial trailing line moved by the free stream over Δt.
+//! At the next evaluation (t_{n+1} = t_n + Δt):
+//! - the committed lines are convected explicitly, W_r' = W_r + V Δt;
+//! - the newest shed line is placed a fraction [`SHED_FRACTION`] = 1/4 of the step's
+//!   travel behind the (trial) trailing edge, W_new = x_TE + ¼ V_TE Δt (Katz & Plotkin
+//!   §13.x recommend 0.2–0.3 U∞Δt for the latest shed vortex);
+//! - rows: the attached row, from the lattice's trailing line (Δs/4 behind the
+//!   trailing edge) to W_new, carries the trailing-edge panel's Γ at t_{n+1} (implicit
+//!   Kutta condition: it is an unknown of the solve, so the trailing line's spanwise
+//!   segment carries exactly zero); committed row r lies between W_new (r = 0) or W_r'
+//!   and W_{r+1}' with strength γ_r. The vorticity shed during the last step,
+//!   γ₀ − Γ_TE, therefore sits at W_new, and that shed k steps earlier at
+//!   (k + ¼) U Δt behind the trailing edge.
 //!
-//! [`super::Uvlm::commit`] makes the lines [trailing line, Q₀', …, Q_L'] with strengths
-//! [Γ_TE, γ₀, …] the new committed wake, truncates it (see [`truncate`]), and computes
-//! the velocities of its points.
+//! [`super::Uvlm::commit`] makes [W_new, W₁', …] with strengths [Γ_TE, γ₀, …] the new
+//! committed wake, truncates it ([`truncate`]) and computes the velocities.
+//!
+//! Why ¼: the alternative convention, in which the attached row spans a full step
+//! from the lattice's trailing line (newest vortex 1¼ U Δt behind the trailing edge
+//! for U Δt = Δs), over-predicts the Wagner lift by 11 % at s = 2 with 16 chordwise
+//! panels and converges only like M^−0.4 (8 % at M = 32, 6 % at M = 64; measured).
+//! With ¼ the Wagner error is below 1 % at s ≥ 2 (tests/validation/aero.rs).
 //!
 //! # Segment decomposition
 //! Rings are evaluated as unique segments whose strength is the difference of the
@@ -32,6 +42,10 @@ use serde::{Deserialize, Serialize};
 
 use super::kernel::Segments;
 
+/// Position of the newest shed line behind the trailing edge, as a fraction of the
+/// distance the fluid there travels in one step.
+pub const SHED_FRACTION: f64 = 0.25;
+
 /// The aero state that carries over between time steps. Together with the
 /// configuration it determines every later evaluation bit for bit: the FMU saves and
 /// restores it (`Clone`, serde).
@@ -41,11 +55,14 @@ pub struct AeroState {
     pub time_level: u64,
     /// Spanwise corner count N + 1 of each wake line.
     pub corners: usize,
-    /// Wake line points Q_r[j] (x, y, z) [m], row-major (line r, corner j). Empty before
-    /// the first commit.
+    /// Wake line points W_r[j] (x, y, z) [m], row-major (line r, corner j); line r is
+    /// the downstream edge of row r. Empty before the first commit.
     pub lines: Vec<[f64; 3]>,
     /// Velocity [m/s] of each wake line point at t_n (same layout as `lines`).
     pub line_velocity: Vec<[f64; 3]>,
+    /// Flow velocity [m/s] at the trailing-edge points (x_TE, y_j, z_TE) at t_n (places
+    /// the next shed line). Empty before the first commit (the free stream is used).
+    pub te_velocity: Vec<[f64; 3]>,
     /// Wake ring strengths γ_r[j] [m²/s], row-major (row r, panel j); row 0 is the most
     /// recently shed.
     pub wake_gamma: Vec<f64>,
@@ -68,6 +85,7 @@ impl AeroState {
             corners: n + 1,
             lines: Vec::new(),
             line_velocity: Vec::new(),
+            te_velocity: Vec::new(),
             wake_gamma: Vec::new(),
             gamma: vec![0.0; m * n],
             gamma_prev: vec![0.0; m * n],
@@ -76,14 +94,14 @@ impl AeroState {
         }
     }
 
-    /// Number of committed wake lines (L + 1, or 0).
+    /// Number of committed wake lines L.
     pub fn line_count(&self) -> usize {
         if self.corners == 0 { 0 } else { self.lines.len() / self.corners }
     }
 
-    /// Number of committed wake rows L.
+    /// Number of committed wake rows L (one per line).
     pub fn row_count(&self) -> usize {
-        self.line_count().saturating_sub(1)
+        self.line_count()
     }
 
     /// Checks the array shapes against an `m` × `n` lattice.
@@ -97,6 +115,9 @@ impl AeroState {
         }
         if self.wake_gamma.len() != self.row_count() * n {
             return Err("wake strengths do not match the wake lines".into());
+        }
+        if !(self.te_velocity.is_empty() && self.lines.is_empty()) && self.te_velocity.len() != c {
+            return Err("trailing-edge velocities do not match the lattice".into());
         }
         if self.gamma.len() != m * n || self.gamma_prev.len() != m * n {
             return Err("bound strengths do not match the lattice".into());
@@ -146,23 +167,21 @@ pub(crate) fn push_sheet(
     }
 }
 
-/// The truncation rule. Keeps row r (between lines r and r+1) of a freshly committed
-/// wake iff
+/// The truncation rule. Keeps row r of a freshly committed wake (its downstream edge
+/// is line r) iff
 ///
-/// - r + 1 < `max_rows` (the evaluated wake, committed rows plus the row shed at the
-///   next step, never exceeds `max_rows` rows: bounded memory and cost even at U = 0,
-///   where rows pile up at the trailing edge), and
-/// - x̄_{r+1} − x̄₀ < `length` (1 − 1e-9), x̄ the span-averaged x of a line: the
-///   committed wake ends less than `length` behind the trailing line, so with the next
-///   shed row the evaluated wake spans `length` in x (paper case: 0.195 m of rows
-///   U Δt = 1.5 mm long, 130 rows).
+/// - r < `max_rows` (bounded memory and cost even at U = 0, where rows pile up at the
+///   trailing edge), and
+/// - x̄_r − x_TE < `length` (1 − 1e-9), x̄ the span-averaged x of a line and x_TE the
+///   trailing edge's: the committed wake ends less than `length` behind the trailing
+///   edge (in x, as Table 3's "total wake length in X direction"); with the next
+///   convection it spans about `length` (paper case: 0.195 m of rows U Δt = 1.5 mm
+///   long, 130 rows).
 ///
-/// Returns the number of lines to keep (rows kept + 1).
-pub(crate) fn truncate(lines: &[[f64; 3]], corners: usize, length: f64, max_rows: usize) -> usize {
+/// Rows are kept from the trailing edge on, up to the first that fails. Returns the
+/// number of rows (= lines) to keep.
+pub(crate) fn truncate(lines: &[[f64; 3]], corners: usize, x_te: f64, length: f64, max_rows: usize) -> usize {
     let nl = lines.len() / corners;
-    if nl == 0 {
-        return 0;
-    }
     let xbar = |r: usize| -> f64 {
         let mut s = 0.0;
         for p in &lines[r * corners..(r + 1) * corners] {
@@ -170,13 +189,12 @@ pub(crate) fn truncate(lines: &[[f64; 3]], corners: usize, length: f64, max_rows
         }
         s / corners as f64
     };
-    let x0 = xbar(0);
     let limit = length * (1.0 - 1e-9);
-    let mut keep_rows = 0;
-    while keep_rows < nl - 1 && keep_rows + 1 < max_rows && xbar(keep_rows + 1) - x0 < limit {
-        keep_rows += 1;
+    let mut keep = 0;
+    while keep < nl && keep < max_rows && xbar(keep) - x_te < limit {
+        keep += 1;
     }
-    keep_rows + 1
+    keep
 }
 
 #[cfg(test)]
@@ -195,14 +213,15 @@ mod tests {
 
     #[test]
     fn truncation_by_length_and_count() {
-        let l = sheet(200, 3, 1.5e-3);
-        // 0.195 m of 1.5 mm rows: 129 committed rows (+1 shed at the next step = 130).
-        assert_eq!(truncate(&l, 4, 0.195, 400), 130, "aero::wake: length rule");
-        assert_eq!(truncate(&l, 4, 0.195, 50), 50, "aero::wake: row cap");
+        // Lines at (r + ¼) 1.5 mm behind the trailing edge: 130 of them within 0.195 m.
+        let l: Vec<[f64; 3]> =
+            sheet(200, 3, 1.5e-3).into_iter().map(|p| [p[0] + 0.375e-3, p[1], p[2]]).collect();
+        assert_eq!(truncate(&l, 4, 0.0, 0.195, 400), 130, "aero::wake: length rule");
+        assert_eq!(truncate(&l, 4, 0.0, 0.195, 50), 50, "aero::wake: row cap");
         // Still air: all lines at the trailing edge; only the cap applies.
         let z = sheet(500, 3, 0.0);
-        assert_eq!(truncate(&z, 4, 0.195, 400), 400, "aero::wake: cap at U = 0");
-        assert_eq!(truncate(&z[..4], 4, 0.195, 400), 1);
+        assert_eq!(truncate(&z, 4, 0.0, 0.195, 400), 400, "aero::wake: cap at U = 0");
+        assert_eq!(truncate(&z[..0], 4, 0.0, 0.195, 400), 0);
     }
 
     #[test]
