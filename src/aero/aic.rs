@@ -155,72 +155,100 @@ impl BoundInfluence {
         });
         BoundInfluence::Direct { rows, width }
     }
-
-    #[inline]
-    fn s(&self, lay: &Layout, t: usize, l: usize, i: usize, k: usize, j: usize) -> f64 {
-        match self {
-            BoundInfluence::Toeplitz { ts, .. } => {
-                let ws = 2 * lay.n - 1;
-                ts[(k * lay.m + l) * ws + (i + lay.n - 1 - j)]
-            }
-            BoundInfluence::Direct { rows, width } => rows[t * width + k * lay.n + j],
-        }
-    }
-
-    #[inline]
-    fn c(&self, lay: &Layout, t: usize, l: usize, i: usize, k: usize, j: usize) -> f64 {
-        match self {
-            BoundInfluence::Toeplitz { tc, .. } => {
-                let wc = 2 * lay.n;
-                tc[(k * lay.m + l) * wc + (i + lay.n - j)]
-            }
-            BoundInfluence::Direct { rows, width } => rows[t * width + lay.m * lay.n + k * (lay.n + 1) + j],
-        }
-    }
 }
 
-/// Assembles the (half or full) AIC, row-major T × T. `shed` holds, per target,
-/// the unit normal influences of the shed row's segments: Cₛ(0..=N) then Sₛ(0..N).
-pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64]) -> Vec<f64> {
+/// Assembles the (half or full) AIC into `a`, column-major T × T. `shed` holds, per
+/// target, the unit normal influences of the shed row's segments: Cₛ(0..=N) then
+/// Sₛ(0..N).
+pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &mut Vec<f64>) {
     let size = lay.size();
     let (m, n) = (lay.m, lay.n);
     let sw = 2 * n + 1;
-    let mut a = vec![0.0; size * size];
-    a.par_chunks_mut(size).enumerate().for_each(|(t, row)| {
-        let (l, i) = lay.kj(t);
-        let sh = &shed[t * sw..(t + 1) * sw];
-        let ring = |k: usize, j: usize| -> f64 {
-            let mut v =
-                bound.s(lay, t, l, i, k, j) + bound.c(lay, t, l, i, k, j + 1) - bound.c(lay, t, l, i, k, j);
-            if k + 1 < m {
-                v -= bound.s(lay, t, l, i, k + 1, j);
-            } else {
-                v += sh[j + 1] - sh[j] - sh[n + 1 + j];
+    let ws = 2 * n - 1;
+    let symmetric = lay.j0 > 0;
+    // Ring influences without the shed row: Toeplitz table R[k][l][d + N − 1], or per
+    // target rows R[t][k N + j].
+    let ring = match bound {
+        BoundInfluence::Toeplitz { ts, tc } => {
+            let wc = 2 * n;
+            let mut r = vec![0.0; m * m * ws];
+            for k in 0..m {
+                for l in 0..m {
+                    let o = (k * m + l) * ws;
+                    let sk = &ts[o..o + ws];
+                    let ck = &tc[(k * m + l) * wc..(k * m + l + 1) * wc];
+                    for d in 0..ws {
+                        let mut v = sk[d] + ck[d] - ck[d + 1];
+                        if k + 1 < m {
+                            v -= ts[((k + 1) * m + l) * ws + d];
+                        }
+                        r[o + d] = v;
+                    }
+                }
             }
-            v
-        };
-        for (u, r) in row.iter_mut().enumerate() {
-            let (k, j) = lay.kj(u);
-            let jm = lay.mirror(j);
-            *r = if lay.j0 > 0 && jm != j { ring(k, j) + ring(k, jm) } else { ring(k, j) };
+            r
+        }
+        BoundInfluence::Direct { rows, width } => {
+            let mut r = vec![0.0; size * m * n];
+            r.par_chunks_mut(m * n).enumerate().for_each(|(t, rr)| {
+                let row = &rows[t * width..(t + 1) * width];
+                let s = |k: usize, j: usize| row[k * n + j];
+                let c = |k: usize, j: usize| row[m * n + k * (n + 1) + j];
+                for k in 0..m {
+                    for j in 0..n {
+                        let mut v = s(k, j) + c(k, j + 1) - c(k, j);
+                        if k + 1 < m {
+                            v -= s(k + 1, j);
+                        }
+                        rr[k * n + j] = v;
+                    }
+                }
+            });
+            r
+        }
+    };
+    let toeplitz = matches!(bound, BoundInfluence::Toeplitz { .. });
+    let nh = lay.nh();
+    let j0 = lay.j0;
+    a.resize(size * size, 0.0);
+    // Column-major (faer's layout): column u = ring (k, j) and its mirror.
+    a.par_chunks_mut(size).enumerate().for_each(|(u, col)| {
+        let (k, j) = lay.kj(u);
+        let jm = lay.mirror(j);
+        let both = symmetric && jm != j;
+        let last = k + 1 == m;
+        for l in 0..m {
+            for (ih, r) in col[l * nh..(l + 1) * nh].iter_mut().enumerate() {
+                let i = j0 + ih;
+                let t = l * nh + ih;
+                let rg = |jj: usize| -> f64 {
+                    let v = if toeplitz {
+                        ring[(k * m + l) * ws + (i + n - 1 - jj)]
+                    } else {
+                        ring[t * m * n + k * n + jj]
+                    };
+                    if last {
+                        let sh = &shed[t * sw..(t + 1) * sw];
+                        v + sh[jj + 1] - sh[jj] - sh[n + 1 + jj]
+                    } else {
+                        v
+                    }
+                };
+                *r = if both { rg(j) + rg(jm) } else { rg(j) };
+            }
         }
     });
-    a
 }
 
-/// LU factorisation of the row-major square matrix `a` (faer, partial pivoting,
+/// LU factorisation of the column-major square matrix `a` (faer, partial pivoting,
 /// sequential: deterministic).
 pub(crate) fn factor(a: &[f64], size: usize) -> faer::linalg::solvers::PartialPivLu<f64> {
-    let mat = faer::Mat::<f64>::from_fn(size, size, |r, c| a[r * size + c]);
-    mat.partial_piv_lu()
+    faer::MatRef::from_column_major_slice(a, size, size).partial_piv_lu()
 }
 
 /// Solves with a factorisation, in place.
 pub(crate) fn solve(lu: &faer::linalg::solvers::PartialPivLu<f64>, rhs: &mut [f64]) {
     use faer::linalg::solvers::Solve;
-    let mut b = faer::Mat::<f64>::from_fn(rhs.len(), 1, |r, _| rhs[r]);
-    lu.solve_in_place(b.as_mut());
-    for (r, v) in rhs.iter_mut().enumerate() {
-        *v = b[(r, 0)];
-    }
+    let n = rhs.len();
+    lu.solve_in_place(faer::MatMut::from_column_major_slice_mut(rhs, n, 1));
 }

@@ -51,24 +51,50 @@ pub const INV_4PI: f64 = 0.25 / std::f64::consts::PI;
 /// any physical value of the denominator, so it never changes a non-degenerate result.
 const TINY: f64 = 1e-300;
 
-/// Straight vortex segments in structure-of-arrays layout.
+/// One block of [`LANES`] segments, one array per component (structure of arrays
+/// inside the block: the lanes of a SIMD register).
+#[derive(Clone, Debug)]
+struct Block {
+    ax: [f64; LANES],
+    ay: [f64; LANES],
+    az: [f64; LANES],
+    bx: [f64; LANES],
+    by: [f64; LANES],
+    bz: [f64; LANES],
+    dx: [f64; LANES],
+    dy: [f64; LANES],
+    dz: [f64; LANES],
+    core4: [f64; LANES],
+    gamma: [f64; LANES],
+}
+
+impl Block {
+    /// A block of zero-strength unit segments far away (they contribute exactly 0).
+    fn padding() -> Self {
+        Self {
+            ax: [1e6; LANES],
+            ay: [0.0; LANES],
+            az: [0.0; LANES],
+            bx: [1e6 + 1.0; LANES],
+            by: [0.0; LANES],
+            bz: [0.0; LANES],
+            dx: [1.0; LANES],
+            dy: [0.0; LANES],
+            dz: [0.0; LANES],
+            core4: [0.0; LANES],
+            gamma: [0.0; LANES],
+        }
+    }
+}
+
+/// Straight vortex segments, blocked structure-of-arrays layout.
 ///
-/// `gamma` holds Γ/(4π); `core4` holds (|r₀|² r_c²)². Arrays are padded to a multiple
-/// of [`LANES`] with far-away zero-strength segments; [`Segments::len`] is the
-/// unpadded count.
+/// Each block stores [`LANES`] segments component-wise; `gamma` holds Γ/(4π) and
+/// `core4` (|r₀|² r_c²)². The last block is padded with far-away zero-strength
+/// segments; [`Segments::len`] is the unpadded count.
 #[derive(Clone, Debug, Default)]
 pub struct Segments {
-    ax: Vec<f64>,
-    ay: Vec<f64>,
-    az: Vec<f64>,
-    bx: Vec<f64>,
-    by: Vec<f64>,
-    bz: Vec<f64>,
-    dx: Vec<f64>,
-    dy: Vec<f64>,
-    dz: Vec<f64>,
-    core4: Vec<f64>,
-    gamma: Vec<f64>,
+    blocks: Vec<Block>,
     len: usize,
     rc2: f64,
 }
@@ -76,31 +102,13 @@ pub struct Segments {
 impl Segments {
     /// An empty set with core radius `core_radius` [m].
     pub fn new(core_radius: f64) -> Self {
-        Self { rc2: core_radius * core_radius, ..Default::default() }
+        Self { blocks: Vec::new(), len: 0, rc2: core_radius * core_radius }
     }
 
     /// Removes all segments, keeping the allocation and the core radius.
     pub fn clear(&mut self) {
-        for v in self.arrays_mut() {
-            v.clear();
-        }
+        self.blocks.clear();
         self.len = 0;
-    }
-
-    fn arrays_mut(&mut self) -> [&mut Vec<f64>; 11] {
-        [
-            &mut self.ax,
-            &mut self.ay,
-            &mut self.az,
-            &mut self.bx,
-            &mut self.by,
-            &mut self.bz,
-            &mut self.dx,
-            &mut self.dy,
-            &mut self.dz,
-            &mut self.core4,
-            &mut self.gamma,
-        ]
     }
 
     /// Number of segments (without padding).
@@ -114,88 +122,93 @@ impl Segments {
     }
 
     /// Appends the segment A → B of circulation Γ (right-handed about A → B).
-    ///
-    /// Must not be called after [`Segments::pad`] unless [`Segments::clear`] was.
     pub fn push(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64) {
         let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let l2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let c = l2 * self.rc2;
-        self.ax.push(a[0]);
-        self.ay.push(a[1]);
-        self.az.push(a[2]);
-        self.bx.push(b[0]);
-        self.by.push(b[1]);
-        self.bz.push(b[2]);
-        self.dx.push(d[0]);
-        self.dy.push(d[1]);
-        self.dz.push(d[2]);
-        self.core4.push(c * c);
-        self.gamma.push(gamma * INV_4PI);
+        let l = self.len % LANES;
+        if l == 0 {
+            self.blocks.push(Block::padding());
+        }
+        let blk = self.blocks.last_mut().expect("a block");
+        blk.ax[l] = a[0];
+        blk.ay[l] = a[1];
+        blk.az[l] = a[2];
+        blk.bx[l] = b[0];
+        blk.by[l] = b[1];
+        blk.bz[l] = b[2];
+        blk.dx[l] = d[0];
+        blk.dy[l] = d[1];
+        blk.dz[l] = d[2];
+        blk.core4[l] = c * c;
+        blk.gamma[l] = gamma * INV_4PI;
         self.len += 1;
     }
 
-    /// Pads to a multiple of [`LANES`] with zero-strength unit segments far away
-    /// (they contribute exactly zero).
-    pub fn pad(&mut self) {
-        while self.ax.len() % LANES != 0 {
-            let n = self.ax.len();
-            let len = self.len;
-            self.push([1e6, 0.0, 0.0], [1e6 + 1.0, 0.0, 0.0], 0.0);
-            self.len = len;
-            debug_assert_eq!(self.ax.len(), n + 1);
-        }
-    }
+    /// Kept for call sites written against the flat layout: blocks are always
+    /// padded, so this does nothing.
+    pub fn pad(&mut self) {}
 
     /// Start point of segment `k`.
     pub fn a(&self, k: usize) -> [f64; 3] {
-        [self.ax[k], self.ay[k], self.az[k]]
+        let b = &self.blocks[k / LANES];
+        let l = k % LANES;
+        [b.ax[l], b.ay[l], b.az[l]]
     }
 
     /// End point of segment `k`.
     pub fn b(&self, k: usize) -> [f64; 3] {
-        [self.bx[k], self.by[k], self.bz[k]]
+        let b = &self.blocks[k / LANES];
+        let l = k % LANES;
+        [b.bx[l], b.by[l], b.bz[l]]
     }
 
     /// Sets the circulation Γ of segment `k`.
     pub fn set_gamma(&mut self, k: usize, gamma: f64) {
-        self.gamma[k] = gamma * INV_4PI;
+        self.blocks[k / LANES].gamma[k % LANES] = gamma * INV_4PI;
     }
 
     /// Velocity induced at `p` by all segments (see [`induced_velocities`] for many
     /// points).
     pub fn velocity_at(&self, p: [f64; 3]) -> [f64; 3] {
-        assert!(self.ax.len() % LANES == 0, "aero::kernel: segments not padded");
-        pulp::Arch::new().dispatch(
-            #[inline(always)]
-            || accumulate(self, p),
-        )
+        let mut out = [[0.0; 3]];
+        pulp::Arch::new().dispatch(Sum { segs: self, targets: &[p], out: &mut out });
+        out[0]
     }
 }
 
-/// One lane of the kernel: the velocity per unit Γ/(4π) of segment `k` at `p`,
-/// returned as (f, r₁ × r₂) with v = Γ/(4π) f (r₁ × r₂).
+/// The kernel on one block: per lane, f and r₁ × r₂ with v = Γ/(4π) f (r₁ × r₂) for
+/// unit Γ/(4π).
 #[inline(always)]
-fn lane(s: &Segments, k: usize, p: [f64; 3]) -> (f64, [f64; 3]) {
-    let r1x = p[0] - s.ax[k];
-    let r1y = p[1] - s.ay[k];
-    let r1z = p[2] - s.az[k];
-    let r2x = p[0] - s.bx[k];
-    let r2y = p[1] - s.by[k];
-    let r2z = p[2] - s.bz[k];
-    let cx = r1y * r2z - r1z * r2y;
-    let cy = r1z * r2x - r1x * r2z;
-    let cz = r1x * r2y - r1y * r2x;
-    let x2 = cx * cx + cy * cy + cz * cz;
-    let n1 = r1x * r1x + r1y * r1y + r1z * r1z;
-    let n2 = r2x * r2x + r2y * r2y + r2z * r2z;
-    let s1 = n1.sqrt();
-    let s2 = n2.sqrt();
-    let d1 = s.dx[k] * r1x + s.dy[k] * r1y + s.dz[k] * r1z;
-    let d2 = s.dx[k] * r2x + s.dy[k] * r2y + s.dz[k] * r2z;
-    let s3 = (x2 * x2 + s.core4[k]).sqrt();
-    let num = d1 * s2 - d2 * s1;
-    let den = s1 * s2 * s3 + TINY;
-    (num / den, [cx, cy, cz])
+fn block_kernel(
+    b: &Block,
+    p: [f64; 3],
+    f: &mut [f64; LANES],
+    cx: &mut [f64; LANES],
+    cy: &mut [f64; LANES],
+    cz: &mut [f64; LANES],
+) {
+    for l in 0..LANES {
+        let r1x = p[0] - b.ax[l];
+        let r1y = p[1] - b.ay[l];
+        let r1z = p[2] - b.az[l];
+        let r2x = p[0] - b.bx[l];
+        let r2y = p[1] - b.by[l];
+        let r2z = p[2] - b.bz[l];
+        let x = r1y * r2z - r1z * r2y;
+        let y = r1z * r2x - r1x * r2z;
+        let z = r1x * r2y - r1y * r2x;
+        let x2 = x * x + y * y + z * z;
+        let s1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
+        let s2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
+        let d1 = b.dx[l] * r1x + b.dy[l] * r1y + b.dz[l] * r1z;
+        let d2 = b.dx[l] * r2x + b.dy[l] * r2y + b.dz[l] * r2z;
+        let s3 = (x2 * x2 + b.core4[l]).sqrt();
+        f[l] = (d1 * s2 - d2 * s1) / (s1 * s2 * s3 + TINY);
+        cx[l] = x;
+        cy[l] = y;
+        cz[l] = z;
+    }
 }
 
 /// Sum over all segments at one target, [`LANES`] partial sums, fixed reduction order.
@@ -204,18 +217,18 @@ fn accumulate(s: &Segments, p: [f64; 3]) -> [f64; 3] {
     let mut ux = [0.0; LANES];
     let mut uy = [0.0; LANES];
     let mut uz = [0.0; LANES];
-    let n = s.ax.len();
-    let mut base = 0;
-    while base < n {
+    let mut f = [0.0; LANES];
+    let mut cx = [0.0; LANES];
+    let mut cy = [0.0; LANES];
+    let mut cz = [0.0; LANES];
+    for b in &s.blocks {
+        block_kernel(b, p, &mut f, &mut cx, &mut cy, &mut cz);
         for l in 0..LANES {
-            let k = base + l;
-            let (f, c) = lane(s, k, p);
-            let g = s.gamma[k] * f;
-            ux[l] += g * c[0];
-            uy[l] += g * c[1];
-            uz[l] += g * c[2];
+            let g = b.gamma[l] * f[l];
+            ux[l] += g * cx[l];
+            uy[l] += g * cy[l];
+            uz[l] += g * cz[l];
         }
-        base += LANES;
     }
     [reduce(&ux), reduce(&uy), reduce(&uz)]
 }
@@ -237,20 +250,12 @@ const CHUNK: usize = 8;
 /// thread count.
 pub fn induced_velocities(segs: &Segments, targets: &[[f64; 3]], out: &mut [[f64; 3]]) {
     assert_eq!(targets.len(), out.len(), "aero::kernel: targets/out length mismatch");
-    assert!(segs.ax.len() % LANES == 0, "aero::kernel: segments not padded");
     if segs.is_empty() {
         out.iter_mut().for_each(|o| *o = [0.0; 3]);
         return;
     }
     out.par_chunks_mut(CHUNK).zip(targets.par_chunks(CHUNK)).for_each(|(o, t)| {
-        pulp::Arch::new().dispatch(
-            #[inline(always)]
-            || {
-                for (oi, &p) in o.iter_mut().zip(t) {
-                    *oi = accumulate(segs, p);
-                }
-            },
-        )
+        pulp::Arch::new().dispatch(Sum { segs, targets: t, out: o });
     });
 }
 
@@ -259,31 +264,79 @@ pub fn induced_velocities(segs: &Segments, targets: &[[f64; 3]], out: &mut [[f64
 /// (unpadded). The strengths stored in `segs` are ignored.
 pub fn unit_normal_influences(segs: &Segments, p: [f64; 3], normal: [f64; 3], row: &mut [f64]) {
     assert_eq!(row.len(), segs.len(), "aero::kernel: row length mismatch");
-    pulp::Arch::new().dispatch(
-        #[inline(always)]
-        || {
-            for (k, r) in row.iter_mut().enumerate() {
-                let (f, c) = lane(segs, k, p);
-                *r = INV_4PI * f * (c[0] * normal[0] + c[1] * normal[1] + c[2] * normal[2]);
-            }
-        },
-    )
+    pulp::Arch::new().dispatch(UnitNormal { segs, p, normal, row });
 }
 
 /// Velocity vector at `p` per unit circulation of every segment separately
 /// (`out[k]` for segment k, unpadded). The strengths stored in `segs` are ignored.
 pub fn unit_velocities(segs: &Segments, p: [f64; 3], out: &mut [[f64; 3]]) {
     assert_eq!(out.len(), segs.len(), "aero::kernel: out length mismatch");
-    pulp::Arch::new().dispatch(
-        #[inline(always)]
-        || {
-            for (k, o) in out.iter_mut().enumerate() {
-                let (f, c) = lane(segs, k, p);
-                let g = INV_4PI * f;
-                *o = [g * c[0], g * c[1], g * c[2]];
+    pulp::Arch::new().dispatch(UnitVector { segs, p, out });
+}
+
+// The operations run inside `pulp::Arch::dispatch`: `with_simd` is generic and
+// `#[inline(always)]`, so the whole loop is compiled for the detected instruction set
+// (closures are not reliably inlined there).
+
+struct Sum<'a> {
+    segs: &'a Segments,
+    targets: &'a [[f64; 3]],
+    out: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for Sum<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        for (o, &p) in self.out.iter_mut().zip(self.targets) {
+            *o = accumulate(self.segs, p);
+        }
+    }
+}
+
+struct UnitNormal<'a> {
+    segs: &'a Segments,
+    p: [f64; 3],
+    normal: [f64; 3],
+    row: &'a mut [f64],
+}
+
+impl pulp::WithSimd for UnitNormal<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let (mut f, mut cx, mut cy, mut cz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let nrm = self.normal;
+        for (b, out) in self.segs.blocks.iter().zip(self.row.chunks_mut(LANES)) {
+            block_kernel(b, self.p, &mut f, &mut cx, &mut cy, &mut cz);
+            let mut v = [0.0; LANES];
+            for l in 0..LANES {
+                v[l] = INV_4PI * f[l] * (cx[l] * nrm[0] + cy[l] * nrm[1] + cz[l] * nrm[2]);
             }
-        },
-    )
+            out.copy_from_slice(&v[..out.len()]);
+        }
+    }
+}
+
+struct UnitVector<'a> {
+    segs: &'a Segments,
+    p: [f64; 3],
+    out: &'a mut [[f64; 3]],
+}
+
+impl pulp::WithSimd for UnitVector<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let (mut f, mut cx, mut cy, mut cz) = ([0.0; LANES], [0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        for (b, o) in self.segs.blocks.iter().zip(self.out.chunks_mut(LANES)) {
+            block_kernel(b, self.p, &mut f, &mut cx, &mut cy, &mut cz);
+            for (l, ol) in o.iter_mut().enumerate() {
+                let g = INV_4PI * f[l];
+                *ol = [g * cx[l], g * cy[l], g * cz[l]];
+            }
+        }
+    }
 }
 
 /// Tangential speed of an infinite straight Vatistas n = 2 vortex at distance `h`:

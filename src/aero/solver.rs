@@ -63,6 +63,7 @@ struct Work {
     dt: f64,
     loads: Loads,
     key: Vec<u64>,
+    aic: Vec<f64>,
     lu: Option<PartialPivLu<f64>>,
     shed_unit: Vec<[f64; 3]>,
     w_committed: Vec<[f64; 3]>,
@@ -107,9 +108,6 @@ impl Uvlm {
         }
         if !(aero.wake_length >= 0.0) {
             return Err(AeroError::Config(format!("wake_length {} must be ≥ 0", aero.wake_length)));
-        }
-        if aero.max_wake_rows == 0 {
-            return Err(AeroError::Config("max_wake_rows must be ≥ 1".into()));
         }
         let (m, n) = (lattice.m(), lattice.n());
         Ok(Self {
@@ -338,8 +336,8 @@ impl Uvlm {
                 w.counts.evaluate += (size * (m * n + m * c)) as u64;
                 BoundInfluence::direct(&g.line, y, &w.targets, &w.normals, rc)
             };
-            let a = aic::assemble(&lay, &bound, &shed_n);
-            w.lu = Some(aic::factor(&a, size));
+            aic::assemble(&lay, &bound, &shed_n, &mut w.aic);
+            w.lu = Some(aic::factor(&w.aic, size));
             // The committed wake's velocity at the targets.
             let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
                 && w.w_generation == Some(w.generation);
