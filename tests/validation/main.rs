@@ -2,4 +2,5 @@
 //! (`shared/reference/VALIDATION-DATA.md`). Run by `cargo xtask test` as
 //! `cargo test --release --features validation --test validation`.
 
+mod aero;
 mod beam;

@@ -1,0 +1,795 @@
+//! The time-stepping UVLM: [`Uvlm::evaluate`] (repeatable within a step, on trial
+//! geometry) and [`Uvlm::commit`] (accept the last evaluation, shed and convect the
+//! wake), plus a steady solve.
+
+use faer::linalg::solvers::PartialPivLu;
+
+use crate::config::{AeroConfig, FluidConfig, HarvesterConfig};
+
+use super::AeroError;
+use super::aic::{self, BoundInfluence, Layout};
+use super::kernel::{self, Segments};
+use super::lattice::{Geometry, Kinematics, Lattice};
+use super::loads::{self, Loads, PanelInput};
+use super::wake::{self, AeroState};
+
+/// Length of the steady wake (a horseshoe-like row along the free stream) in chords.
+pub const STEADY_WAKE_CHORDS: f64 = 1000.0;
+
+/// What [`Uvlm::evaluate_with`] may reuse between evaluations of the same step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum WakeInfluence {
+    /// Everything is recomputed for the trial geometry, except what is bit-identical:
+    /// AIC, its LU and the committed wake's velocity at the collocation points are
+    /// reused only when the trial positions, free stream, Δt and committed state are
+    /// bit-identical to the previous evaluation's (exact).
+    #[default]
+    Exact,
+    /// The committed wake's induced velocity at the collocation points is computed at
+    /// the first evaluation of the step and reused by later evaluations of the same
+    /// step even if the trial geometry moved (an approximation of order
+    /// |Δx_trial| |∇w|; the AIC is always rebuilt). This is the expensive part of an
+    /// evaluation (paper case: 1.4 M of 1.6 M kernel evaluations).
+    FrozenWithinStep,
+}
+
+/// Kernel evaluation counts of the last evaluate and commit (segment × target pairs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct WorkCounts {
+    /// In the last evaluation (0 for the parts taken from the cache).
+    pub evaluate: u64,
+    /// In the last commit (wake convection).
+    pub commit: u64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Mode {
+    Unsteady { dt: f64, policy: WakeInfluence },
+    Steady,
+}
+
+/// Scratch data, trial results and caches (not part of the state).
+#[derive(Clone, Default)]
+struct Work {
+    geom: Geometry,
+    targets: Vec<[f64; 3]>,
+    normals: Vec<[f64; 3]>,
+    trial_valid: bool,
+    steady: bool,
+    te_line: Vec<[f64; 3]>,
+    wake_lines: Vec<[f64; 3]>,
+    gamma: Vec<f64>,
+    freestream: [f64; 3],
+    dt: f64,
+    loads: Loads,
+    key: Vec<u64>,
+    aic: Vec<f64>,
+    lu: Option<PartialPivLu<f64>>,
+    shed_unit: Vec<[f64; 3]>,
+    w_committed: Vec<[f64; 3]>,
+    w_generation: Option<u64>,
+    generation: u64,
+    counts: WorkCounts,
+}
+
+/// The unsteady vortex lattice on a flexible (or rigid, or prescribed-motion)
+/// surface with a free or prescribed wake.
+///
+/// # Contract
+/// - [`Uvlm::stations`] lists the material coordinates at which every evaluation
+///   needs positions and velocities ([`Kinematics`]).
+/// - [`Uvlm::evaluate`] solves for the bound circulation at t_{n+1} = t_n + Δt on
+///   the trial geometry, with the committed wake (convected from t_n over Δt) and
+///   a newly shed row attached to the trial trailing line, and returns the loads. It
+///   does not change the committed state: call it as often as the coupling needs.
+/// - [`Uvlm::commit`] accepts the last evaluation as time level n+1.
+/// - [`Uvlm::state`] / [`Uvlm::set_state`] save and restore the committed state;
+///   continuing from a restored state is bit-identical.
+#[derive(Clone)]
+pub struct Uvlm {
+    lattice: Lattice,
+    layout: Layout,
+    density: f64,
+    wake_length: f64,
+    max_wake_rows: usize,
+    free_wake: bool,
+    direct_aic: bool,
+    state: AeroState,
+    work: Work,
+}
+
+impl Uvlm {
+    /// A lattice of `aero` on a surface of `chord` × `span` [m] in a fluid of
+    /// density `fluid.density`, at rest (no wake).
+    pub fn new(aero: &AeroConfig, fluid: &FluidConfig, chord: f64, span: f64) -> Result<Self, AeroError> {
+        let lattice = Lattice::new(aero, chord, span)?;
+        if !(fluid.density >= 0.0 && fluid.density.is_finite()) {
+            return Err(AeroError::Config(format!("density {} must be ≥ 0", fluid.density)));
+        }
+        if !(aero.wake_length >= 0.0) {
+            return Err(AeroError::Config(format!("wake_length {} must be ≥ 0", aero.wake_length)));
+        }
+        let (m, n) = (lattice.m(), lattice.n());
+        Ok(Self {
+            layout: Layout::new(m, n, aero.symmetric),
+            lattice,
+            density: fluid.density,
+            wake_length: aero.wake_length,
+            max_wake_rows: aero.max_wake_rows,
+            free_wake: aero.free_wake,
+            direct_aic: false,
+            state: AeroState::initial(m, n),
+            work: Work::default(),
+        })
+    }
+
+    /// The harvester's lattice: chord = beam length, span = beam width.
+    pub fn from_config(cfg: &HarvesterConfig) -> Result<Self, AeroError> {
+        Self::new(&cfg.aero, &cfg.fluid, cfg.beam.length, cfg.beam.width)
+    }
+
+    /// The lattice.
+    pub fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+
+    /// Material stations at which [`Kinematics`] are needed (see [`Lattice::stations`]).
+    pub fn stations(&self) -> &[f64] {
+        self.lattice.stations()
+    }
+
+    /// The committed state.
+    pub fn state(&self) -> &AeroState {
+        &self.state
+    }
+
+    /// Restores a committed state (from [`Uvlm::state`], possibly serialised).
+    /// Discards the last evaluation and all caches.
+    pub fn set_state(&mut self, state: AeroState) -> Result<(), AeroError> {
+        state.check(self.lattice.m(), self.lattice.n()).map_err(AeroError::State)?;
+        self.state = state;
+        self.invalidate();
+        Ok(())
+    }
+
+    /// Back to rest: no wake, Γ = 0, time level 0.
+    pub fn reset(&mut self) {
+        self.state = AeroState::initial(self.lattice.m(), self.lattice.n());
+        self.invalidate();
+    }
+
+    fn invalidate(&mut self) {
+        self.work.generation = self.work.generation.wrapping_add(1);
+        self.work.trial_valid = false;
+        self.work.key.clear();
+        self.work.w_generation = None;
+    }
+
+    /// Sets the fluid density [kg/m³] (0: zero loads; the wake still evolves).
+    pub fn set_density(&mut self, density: f64) {
+        self.density = density;
+        self.work.key.clear();
+    }
+
+    /// Forces the direct assembly of the bound AIC (every segment on every target)
+    /// even for uniform spanwise spacing, where the block-Toeplitz construction is used
+    /// by default. For verification; results agree to rounding.
+    pub fn set_direct_aic(&mut self, direct: bool) {
+        self.direct_aic = direct;
+        self.work.key.clear();
+    }
+
+    /// Committed wake rows, i.e. free rows in the next evaluation (not counting the
+    /// short attached row between the lattice's trailing line and the newest shed
+    /// line).
+    pub fn wake_rows(&self) -> usize {
+        self.state.row_count()
+    }
+
+    /// Kernel evaluation counts of the last evaluate and commit.
+    pub fn work_counts(&self) -> WorkCounts {
+        self.work.counts
+    }
+
+    /// The loads of the last evaluation (or steady solve).
+    pub fn loads(&self) -> &Loads {
+        &self.work.loads
+    }
+
+    /// Solves at t_{n+1} = t_n + `dt` [s] on the trial `kin`ematics in the free stream
+    /// `freestream` [m/s] (any vector; (U, 0, 0) for the harvester, U ≥ 0, U = 0 is still
+    /// air). Exact: see [`WakeInfluence::Exact`].
+    pub fn evaluate(&mut self, kin: &Kinematics, freestream: [f64; 3], dt: f64) -> Result<&Loads, AeroError> {
+        self.evaluate_with(kin, freestream, dt, WakeInfluence::Exact)
+    }
+
+    /// [`Uvlm::evaluate`] with an explicit reuse policy.
+    pub fn evaluate_with(
+        &mut self,
+        kin: &Kinematics,
+        freestream: [f64; 3],
+        dt: f64,
+        policy: WakeInfluence,
+    ) -> Result<&Loads, AeroError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(AeroError::Kinematics(format!("time step {dt} must be positive")));
+        }
+        self.run(kin, freestream, Mode::Unsteady { dt, policy })?;
+        Ok(&self.work.loads)
+    }
+
+    /// The steady solution on `kin` (velocities are used as given) in `freestream`
+    /// (|U| > 0): the wake is one row of rings from the trailing line along the free
+    /// stream, [`STEADY_WAKE_CHORDS`] chords long, carrying the trailing-edge Γ
+    /// (a horseshoe system); ∂Γ/∂t = 0. Does not touch the committed state; a steady
+    /// solution cannot be committed.
+    pub fn solve_steady(&mut self, kin: &Kinematics, freestream: [f64; 3]) -> Result<&Loads, AeroError> {
+        let u = norm(freestream);
+        if !(u > 0.0 && u.is_finite()) {
+            return Err(AeroError::Kinematics("the steady solution needs a non-zero free stream".into()));
+        }
+        self.run(kin, freestream, Mode::Steady)?;
+        Ok(&self.work.loads)
+    }
+
+    fn run(&mut self, kin: &Kinematics, fs: [f64; 3], mode: Mode) -> Result<(), AeroError> {
+        if !fs.iter().all(|c| c.is_finite()) {
+            return Err(AeroError::Kinematics("non-finite free stream".into()));
+        }
+        let lat = &self.lattice;
+        let lay = self.layout;
+        let (m, n) = (lay.m, lay.n);
+        let c = n + 1;
+        let w = &mut self.work;
+        w.trial_valid = false;
+        w.counts.evaluate = 0;
+        lat.geometry(kin, &mut w.geom)?;
+        let g = &w.geom;
+        let y = lat.y();
+        let rc = lat.core_radius();
+
+        // Lattice trailing line, the newest shed line and the convected committed
+        // wake lines at t_{n+1} (see the `wake` module for the conventions).
+        w.te_line.clear();
+        for &yj in y {
+            w.te_line.push([g.line[m][0], yj, g.line[m][1]]);
+        }
+        w.wake_lines.clear();
+        let committed_rows;
+        match mode {
+            Mode::Steady => {
+                let u = norm(fs);
+                let far = STEADY_WAKE_CHORDS * lat.chord() / u;
+                for p in &w.te_line {
+                    w.wake_lines.push([p[0] + far * fs[0], p[1] + far * fs[1], p[2] + far * fs[2]]);
+                }
+                committed_rows = 0;
+            }
+            Mode::Unsteady { dt, .. } => {
+                let te = g.te;
+                let h = wake::SHED_FRACTION * dt;
+                for (j, &yj) in y.iter().enumerate() {
+                    let v = self.state.te_velocity.get(j).copied().unwrap_or(fs);
+                    w.wake_lines.push([te[0] + h * v[0], yj + h * v[1], te[1] + h * v[2]]);
+                }
+                for (p, v) in self.state.lines.iter().zip(&self.state.line_velocity) {
+                    w.wake_lines.push([p[0] + dt * v[0], p[1] + dt * v[1], p[2] + dt * v[2]]);
+                }
+                committed_rows = self.state.row_count();
+            }
+        }
+
+        // Cache key: everything the AIC, the shed row and the committed wake depend on.
+        let mut key = Vec::with_capacity(2 * kin.position.len() + 6);
+        key.push(w.generation);
+        match mode {
+            Mode::Steady => key.push(1),
+            Mode::Unsteady { dt, .. } => {
+                key.push(2);
+                key.push(dt.to_bits());
+            }
+        }
+        key.extend(fs.iter().map(|v| v.to_bits()));
+        key.extend(kin.position.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]));
+        let reuse = !w.key.is_empty() && key == w.key && w.lu.is_some();
+
+        let size = lay.size();
+        let sw = 2 * n + 1;
+        if !reuse {
+            // Targets: collocation points of the modelled panels.
+            w.targets.clear();
+            w.normals.clear();
+            for t in 0..size {
+                let (l, i) = lay.kj(t);
+                w.targets.push([g.colloc[l][0], 0.5 * (y[i] + y[i + 1]), g.colloc[l][1]]);
+                w.normals.push([g.normal[l][0], 0.0, g.normal[l][1]]);
+            }
+            // The shed row: streamwise segments Cₛ(0..=N), far spanwise Sₛ(0..N).
+            let mut shed = Segments::new(rc);
+            for j in 0..c {
+                shed.push(w.te_line[j], w.wake_lines[j], 1.0);
+            }
+            for j in 0..n {
+                shed.push(w.wake_lines[j], w.wake_lines[j + 1], 1.0);
+            }
+            shed.pad();
+            w.shed_unit.resize(size * sw, [0.0; 3]);
+            {
+                use rayon::prelude::*;
+                let targets = &w.targets;
+                w.shed_unit
+                    .par_chunks_mut(sw)
+                    .enumerate()
+                    .for_each(|(t, row)| kernel::unit_velocities(&shed, targets[t], row));
+            }
+            w.counts.evaluate += (size * sw) as u64;
+            let shed_n: Vec<f64> = (0..size * sw)
+                .map(|q| {
+                    let t = q / sw;
+                    dot(w.shed_unit[q], w.normals[t])
+                })
+                .collect();
+            let bound = if lat.is_uniform() && !self.direct_aic {
+                w.counts.evaluate += (m * 2 * n * 2 * m) as u64;
+                BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc)
+            } else {
+                w.counts.evaluate += (size * (m * n + m * c)) as u64;
+                BoundInfluence::direct(&g.line, y, &w.targets, &w.normals, rc)
+            };
+            aic::assemble(&lay, &bound, &shed_n, &mut w.aic);
+            w.lu = Some(aic::factor(&w.aic, size));
+            // The committed wake's velocity at the targets.
+            let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
+                && w.w_generation == Some(w.generation);
+            if !frozen {
+                w.w_committed.resize(size, [0.0; 3]);
+                if committed_rows > 0 {
+                    let mut segs = Segments::new(rc);
+                    wake::push_sheet(&mut segs, &w.wake_lines, &self.state.wake_gamma, n, None);
+                    segs.pad();
+                    kernel::induced_velocities(&segs, &w.targets, &mut w.w_committed);
+                    w.counts.evaluate += (size * segs.len()) as u64;
+                } else {
+                    w.w_committed.iter_mut().for_each(|v| *v = [0.0; 3]);
+                }
+                w.w_generation = match mode {
+                    Mode::Unsteady { .. } => Some(w.generation),
+                    Mode::Steady => None,
+                };
+            }
+            w.key = key;
+        }
+
+        // Right-hand side of Eq. (4): −(U + w − v)·n.
+        let mut rhs = vec![0.0; size];
+        for (t, r) in rhs.iter_mut().enumerate() {
+            let (l, _) = lay.kj(t);
+            let v = g.colloc_vel[l];
+            let q = [
+                fs[0] + w.w_committed[t][0] - v[0],
+                fs[1] + w.w_committed[t][1],
+                fs[2] + w.w_committed[t][2] - v[1],
+            ];
+            *r = -dot(q, w.normals[t]);
+        }
+        aic::solve(w.lu.as_ref().expect("factorised"), &mut rhs);
+        w.gamma.resize(m * n, 0.0);
+        for (t, &gt) in rhs.iter().enumerate() {
+            let (k, j) = lay.kj(t);
+            w.gamma[k * n + j] = gt;
+            if lay.j0 > 0 {
+                w.gamma[k * n + lay.mirror(j)] = gt;
+            }
+        }
+
+        // ∂Γ/∂t.
+        let mut rate = vec![0.0; m * n];
+        if let Mode::Unsteady { dt, .. } = mode {
+            let st = &self.state;
+            if st.history >= 2 && st.dt > 0.0 {
+                let om = dt / st.dt;
+                let a0 = (1.0 + 2.0 * om) / (1.0 + om);
+                let a1 = -(1.0 + om);
+                let a2 = om * om / (1.0 + om);
+                for p in 0..m * n {
+                    rate[p] = (a0 * w.gamma[p] + a1 * st.gamma[p] + a2 * st.gamma_prev[p]) / dt;
+                }
+            } else {
+                for p in 0..m * n {
+                    rate[p] = (w.gamma[p] - st.gamma[p]) / dt;
+                }
+            }
+        }
+
+        // Loads.
+        let gte = &w.gamma[(m - 1) * n..m * n];
+        let loads = &mut w.loads;
+        loads.m = m;
+        loads.n = n;
+        loads.force.clear();
+        loads.force.resize(m * n, [0.0; 3]);
+        loads.pressure_jump.clear();
+        loads.pressure_jump.resize(m * n, 0.0);
+        loads.gamma.clone_from(&w.gamma);
+        loads.gamma_rate.clone_from(&rate);
+        loads.station.clear();
+        loads.station.extend_from_slice(lat.load_stations());
+        for t in 0..size {
+            let (k, j) = lay.kj(t);
+            // Wake velocity: committed + shed row (strengths known now).
+            let mut wv = w.w_committed[t];
+            let su = &w.shed_unit[t * sw..(t + 1) * sw];
+            for (jj, u) in su[..c].iter().enumerate() {
+                let left = if jj > 0 { gte[jj - 1] } else { 0.0 };
+                let right = if jj < n { gte[jj] } else { 0.0 };
+                let s = left - right;
+                for d in 0..3 {
+                    wv[d] += s * u[d];
+                }
+            }
+            for (jj, u) in su[c..].iter().enumerate() {
+                for d in 0..3 {
+                    wv[d] -= gte[jj] * u[d];
+                }
+            }
+            let v = g.colloc_vel[k];
+            let inp = PanelInput {
+                q: [fs[0] + wv[0] - v[0], fs[1] + wv[1], fs[2] + wv[2] - v[1]],
+                tangent: g.tangent[k],
+                normal: g.normal[k],
+                dc: g.dc[k],
+                db: y[j + 1] - y[j],
+            };
+            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &rate, m, n, k, j);
+            loads.force[k * n + j] = f;
+            loads.pressure_jump[k * n + j] = dp;
+            if lay.j0 > 0 {
+                let jm = lay.mirror(j);
+                loads.force[k * n + jm] = [f[0], -f[1], f[2]];
+                loads.pressure_jump[k * n + jm] = dp;
+            }
+        }
+        let mut total = [0.0; 3];
+        for f in &loads.force {
+            for d in 0..3 {
+                total[d] += f[d];
+            }
+        }
+        loads.total = total;
+
+        w.freestream = fs;
+        match mode {
+            Mode::Unsteady { dt, .. } => {
+                w.dt = dt;
+                w.steady = false;
+            }
+            Mode::Steady => {
+                w.dt = 0.0;
+                w.steady = true;
+            }
+        }
+        w.trial_valid = true;
+        Ok(())
+    }
+
+    /// Accepts the last evaluation as the new time level: sheds the row at the
+    /// trailing edge (strength: the trailing-edge panels' Γ), truncates the wake
+    /// ([`wake`] module: length and row cap) and computes the velocity of every wake
+    /// point (free wake: free stream + bound + wake induced; prescribed: free stream),
+    /// used to convect the wake over the next step.
+    pub fn commit(&mut self) -> Result<(), AeroError> {
+        let w = &mut self.work;
+        if !w.trial_valid || w.steady {
+            return Err(AeroError::Sequence(
+                "commit needs an unsteady evaluation since the last commit".into(),
+            ));
+        }
+        let lay = self.layout;
+        let (m, n) = (lay.m, lay.n);
+        let c = n + 1;
+        let st = &mut self.state;
+        // New lines [W_new, W_1', …] and strengths [Γ_TE, γ₀, …], truncated.
+        let mut lines = w.wake_lines.clone();
+        let gte = &w.gamma[(m - 1) * n..m * n];
+        let mut wg = Vec::with_capacity(gte.len() + st.wake_gamma.len());
+        wg.extend_from_slice(gte);
+        wg.extend_from_slice(&st.wake_gamma);
+        let keep = wake::truncate(&lines, c, w.geom.te[0], self.wake_length, self.max_wake_rows);
+        lines.truncate(keep * c);
+        wg.truncate(keep * n);
+
+        // Velocities of the wake points and of the trailing-edge points.
+        let fs = w.freestream;
+        let mut vel = vec![fs; lines.len()];
+        let mut te_vel = vec![fs; c];
+        w.counts.commit = 0;
+        if self.free_wake {
+            let g = &w.geom;
+            let y = self.lattice.y();
+            let gm = &w.gamma;
+            let mut segs = Segments::new(self.lattice.core_radius());
+            for k in 0..m {
+                for j in 0..n {
+                    let s = gm[k * n + j] - if k > 0 { gm[(k - 1) * n + j] } else { 0.0 };
+                    segs.push([g.line[k][0], y[j], g.line[k][1]], [g.line[k][0], y[j + 1], g.line[k][1]], s);
+                }
+            }
+            for k in 0..m {
+                for j in 0..=n {
+                    let left = if j > 0 { gm[k * n + j - 1] } else { 0.0 };
+                    let right = if j < n { gm[k * n + j] } else { 0.0 };
+                    segs.push(
+                        [g.line[k][0], y[j], g.line[k][1]],
+                        [g.line[k + 1][0], y[j], g.line[k + 1][1]],
+                        left - right,
+                    );
+                }
+            }
+            // The sheet from the lattice's trailing line: shed row + committed rows.
+            let mut sheet = Vec::with_capacity(w.te_line.len() + lines.len());
+            sheet.extend_from_slice(&w.te_line);
+            sheet.extend_from_slice(&lines);
+            wake::push_sheet(&mut segs, &sheet, &wg, n, Some(gte));
+            segs.pad();
+            // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
+            // of each wake line, or all corners.
+            let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };
+            let hw = c - jc;
+            let nl = lines.len() / c;
+            let mut tp = Vec::with_capacity((nl + 1) * hw);
+            for &yj in &y[jc..] {
+                tp.push([g.te[0], yj, g.te[1]]);
+            }
+            for r in 0..nl {
+                tp.extend_from_slice(&lines[r * c + jc..(r + 1) * c]);
+            }
+            let mut tv = vec![[0.0; 3]; tp.len()];
+            kernel::induced_velocities(&segs, &tp, &mut tv);
+            w.counts.commit = (tp.len() * segs.len()) as u64;
+            for r in 0..=nl {
+                let dst = if r == 0 { &mut te_vel[..] } else { &mut vel[(r - 1) * c..r * c] };
+                for (q, v) in tv[r * hw..(r + 1) * hw].iter().enumerate() {
+                    let j = jc + q;
+                    let mut u = [fs[0] + v[0], fs[1] + v[1], fs[2] + v[2]];
+                    if lay.j0 > 0 {
+                        if 2 * j == n {
+                            u[1] = 0.0;
+                        }
+                        dst[n - j] = [u[0], -u[1], u[2]];
+                    }
+                    dst[j] = u;
+                }
+            }
+        }
+        st.lines = lines;
+        st.line_velocity = vel;
+        st.te_velocity = te_vel;
+        st.wake_gamma = wg;
+        std::mem::swap(&mut st.gamma_prev, &mut st.gamma);
+        st.gamma.clone_from(&w.gamma);
+        st.dt = w.dt;
+        st.history = 2;
+        st.time_level += 1;
+        self.invalidate();
+        Ok(())
+    }
+}
+
+#[inline]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline]
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::SpanwiseSpacing;
+
+    fn config(m: usize, n: usize, symmetric: bool, free_wake: bool) -> (AeroConfig, FluidConfig) {
+        let mut a = AeroConfig::paper_default();
+        a.panels_chordwise = m;
+        a.panels_spanwise = n;
+        a.symmetric = symmetric;
+        a.free_wake = free_wake;
+        (a, FluidConfig::paper_default())
+    }
+
+    /// A bending, plunging surface: z = h(t) + q(t) s², with velocities.
+    fn bending(st: &[f64], t: f64) -> Kinematics {
+        let (h, hd) = (0.004 * (90.0 * t).sin(), 0.004 * 90.0 * (90.0 * t).cos());
+        let (q, qd) = (0.6 * (60.0 * t).sin(), 0.6 * 60.0 * (60.0 * t).cos());
+        Kinematics::from_fn(st, |s| ([s, h + q * s * s], [0.0, hd + qd * s * s]))
+    }
+
+    fn run(u: &mut Uvlm, steps: usize, dt: f64) -> Vec<Loads> {
+        let st = u.stations().to_vec();
+        let mut out = Vec::new();
+        for i in 1..=steps {
+            let kin = bending(&st, i as f64 * dt);
+            out.push(u.evaluate(&kin, [15.0, 0.0, 0.0], dt).unwrap().clone());
+            u.commit().unwrap();
+        }
+        out
+    }
+
+    fn rel(a: &[f64], b: &[f64]) -> f64 {
+        let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    }
+
+    fn flat(f: &[[f64; 3]]) -> Vec<f64> {
+        f.iter().flat_map(|v| v.iter().copied()).collect()
+    }
+
+    #[test]
+    fn half_model_equals_full_model() {
+        for n in [4, 5] {
+            let (a, f) = config(6, n, true, true);
+            let mut half = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+            let (a, f) = config(6, n, false, true);
+            let mut full = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+            let lh = run(&mut half, 6, 1e-4);
+            let lf = run(&mut full, 6, 1e-4);
+            for (x, y) in lh.iter().zip(&lf) {
+                let e = rel(&x.gamma, &y.gamma).max(rel(&flat(&x.force), &flat(&y.force)));
+                assert!(e < 1e-12, "aero::aic (symmetry): half vs full model, N = {n}: {e:e}");
+            }
+            let e = rel(&flat(&half.state().lines), &flat(&full.state().lines));
+            assert!(e < 1e-12, "aero::solver (symmetry): wake geometry half vs full, N = {n}: {e:e}");
+        }
+    }
+
+    #[test]
+    fn toeplitz_equals_direct() {
+        let (a, f) = config(5, 6, false, true);
+        let mut t = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let mut d = t.clone();
+        d.set_direct_aic(true);
+        let lt = run(&mut t, 3, 1e-4);
+        let ld = run(&mut d, 3, 1e-4);
+        for (x, y) in lt.iter().zip(&ld) {
+            let e = rel(&x.gamma, &y.gamma);
+            assert!(e < 1e-12, "aero::aic (Toeplitz): Toeplitz vs direct AIC: {e:e}");
+        }
+    }
+
+    #[test]
+    fn restored_state_continues_bit_identically() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        run(&mut u, 3, 1e-4);
+        let saved = serde_json::to_string(u.state()).unwrap();
+        let mut v = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        v.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
+        assert_eq!(u.state(), v.state(), "aero::wake: state does not round-trip through serde");
+        let st = u.stations().to_vec();
+        for i in 4..7 {
+            let kin = bending(&st, i as f64 * 1e-4);
+            let a1 = u.evaluate(&kin, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+            let a2 = v.evaluate(&kin, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+            assert_eq!(a1, a2, "aero::solver: restored state diverges");
+            u.commit().unwrap();
+            v.commit().unwrap();
+        }
+        assert_eq!(u.state(), v.state());
+    }
+
+    #[test]
+    fn evaluate_is_repeatable_and_commit_needs_it() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        assert!(u.commit().is_err(), "aero::solver: commit without evaluation");
+        run(&mut u, 2, 1e-4);
+        let before = u.state().clone();
+        let st = u.stations().to_vec();
+        let k1 = bending(&st, 3e-4);
+        let k2 = bending(&st, 3.3e-4);
+        let l1 = u.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let _ = u.evaluate(&k2, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let l1b = u.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        assert_eq!(l1, l1b, "aero::solver: evaluate depends on earlier trial evaluations");
+        assert_eq!(&before, u.state(), "aero::solver: evaluate changed the committed state");
+        // A fresh instance (no cache) gives the same bits.
+        let mut w = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        w.set_state(before).unwrap();
+        assert_eq!(
+            &l1,
+            w.evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap(),
+            "aero::solver: cache changes results"
+        );
+    }
+
+    #[test]
+    fn section_forces_sum_to_total() {
+        let (a, f) = config(4, 5, false, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let l = run(&mut u, 2, 1e-4).pop().unwrap();
+        let sf = l.section_forces();
+        let (sx, sz) = sf.iter().fold((0.0, 0.0), |(x, z), f| (x + f[0], z + f[1]));
+        assert!(
+            (sx - l.total[0]).abs() < 1e-12 * l.total[2].abs()
+                && (sz - l.total[2]).abs() < 1e-12 * l.total[2].abs()
+        );
+        assert_eq!(l.station, u.lattice().load_stations());
+    }
+
+    #[test]
+    fn still_air_and_vacuum() {
+        // U = 0: a plunging plate sheds a wake; the row cap bounds it.
+        let (mut a, f) = config(4, 4, true, true);
+        a.max_wake_rows = 7;
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let st = u.stations().to_vec();
+        for i in 1..=12 {
+            let t = i as f64 * 1e-3;
+            let kin =
+                Kinematics::rigid_plate(&st, 0.01 * (50.0 * t).sin(), 0.5 * (50.0 * t).cos(), 0.0, 0.0, 0.0);
+            let l = u.evaluate(&kin, [0.0; 3], 1e-3).unwrap();
+            assert!(l.total.iter().all(|v| v.is_finite()), "aero::solver: non-finite loads in still air");
+            u.commit().unwrap();
+        }
+        assert_eq!(u.wake_rows(), 7, "aero::wake: row cap at U = 0");
+        assert!(
+            u.state().wake_gamma.iter().any(|g| g.abs() > 0.0),
+            "aero::solver: no vorticity shed in still air"
+        );
+        assert!(u.loads().total[2].abs() > 0.0);
+        // Density 0: zero loads, same circulation.
+        let (a, mut f) = config(4, 4, true, true);
+        let mut air = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        f.density = 0.0;
+        let mut vac = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let la = run(&mut air, 2, 1e-4).pop().unwrap();
+        let lv = run(&mut vac, 2, 1e-4).pop().unwrap();
+        assert!(lv.force.iter().all(|f| *f == [0.0; 3]), "aero::loads: density 0 gives loads");
+        assert_eq!(la.gamma, lv.gamma);
+    }
+
+    #[test]
+    fn thread_count_does_not_change_bits() {
+        let (a, f) = config(6, 6, true, true);
+        let go = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            pool.install(|| {
+                let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+                let l = run(&mut u, 4, 1e-4);
+                (l, u.state().clone())
+            })
+        };
+        let (l1, s1) = go(1);
+        let (l2, s2) = go(2);
+        assert_eq!(l1, l2, "aero::kernel: loads depend on the thread count");
+        assert_eq!(s1, s2, "aero::kernel: wake depends on the thread count");
+    }
+
+    #[test]
+    fn cosine_spacing_runs_direct() {
+        let (mut a, f) = config(4, 6, true, false);
+        a.spanwise_spacing = SpanwiseSpacing::Cosine;
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        let l = run(&mut u, 2, 1e-4).pop().unwrap();
+        assert!(l.total[2].is_finite());
+    }
+
+    #[test]
+    fn frozen_wake_influence_is_explicit() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        run(&mut u, 3, 1e-4);
+        let mut v = u.clone();
+        let st = u.stations().to_vec();
+        let (k1, k2) = (bending(&st, 4e-4), bending(&st, 4.2e-4));
+        u.evaluate_with(&k1, [15.0, 0.0, 0.0], 1e-4, WakeInfluence::FrozenWithinStep).unwrap();
+        let frozen =
+            u.evaluate_with(&k2, [15.0, 0.0, 0.0], 1e-4, WakeInfluence::FrozenWithinStep).unwrap().clone();
+        let exact = v.evaluate(&k2, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let e = rel(&exact.gamma, &frozen.gamma);
+        assert!(e > 0.0 && e < 1e-2, "aero::solver: frozen wake influence error {e:e}");
+        assert!(u.work_counts().evaluate < v.work_counts().evaluate);
+    }
+}
