@@ -1,4 +1,5 @@
 //! The coupled aero–structure–electric harvester (paper §2.4, Fig. 6).
 
 pub mod monitor;
+pub mod harvester;
 pub mod system;

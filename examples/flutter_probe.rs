@@ -1,0 +1,58 @@
+//! Quick probe: the paper harvester at a flow speed, printing the tip and voltage.
+use flutter_harvester::HarvesterConfig;
+use flutter_harvester::coupled::harvester::{Harvester, StepInputs};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let u: f64 = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(15.0);
+    let t_end: f64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(0.3);
+    let mut cfg = HarvesterConfig::paper_default();
+    if let Some(m) = args.get(3) {
+        cfg.aero.panels_chordwise = m.parse().unwrap();
+    }
+    if let Some(nn) = args.get(4) {
+        cfg.aero.panels_spanwise = nn.parse().unwrap();
+    }
+    if let Some(dt) = args.get(5) {
+        cfg.solver.time_step = dt.parse().unwrap();
+    }
+    cfg.fluid.flow_speed = u;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let dt = cfg.solver.time_step;
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: u, circuit };
+    let steps = (t_end / dt).round() as usize;
+    let t0 = std::time::Instant::now();
+    let (mut sub, mut newton) = (0, 0);
+    for k in 0..steps {
+        let r = match h.step(&inputs, dt) {
+            Ok(r) => r,
+            Err(e) => {
+                println!("t = {:.4}: {e}", h.time());
+                break;
+            }
+        };
+        sub += r.sub_iterations;
+        newton += r.newton_iterations;
+        if k % ((0.01 / dt).round() as usize).max(1) == 0 {
+            let s = h.snapshot(circuit);
+            println!(
+                "t {:.4} tip {:+.5} m  V {:+.4}  lift {:+.5} N  sub {} newton {} wake {}",
+                s.time,
+                s.tip_displacement,
+                s.circuit.voltage,
+                s.lift,
+                r.sub_iterations,
+                r.newton_iterations,
+                h.uvlm().map_or(0, |u| u.wake_rows())
+            );
+        }
+    }
+    let el = t0.elapsed().as_secs_f64();
+    println!(
+        "{steps} steps in {el:.2} s: {:.2} ms/step, {:.2} sub-iterations/step, {:.2} Newton/step",
+        1e3 * el / steps as f64,
+        sub as f64 / steps as f64,
+        newton as f64 / steps as f64
+    );
+}

@@ -1,0 +1,458 @@
+//! The coupled harvester: beam + patch charge advanced implicitly by generalised-α,
+//! strongly coupled with the unsteady vortex lattice (paper §2.4, Fig. 6).
+//!
+//! # One time step t_n → t_{n+1}
+//! 1. Guess the generalised aerodynamic force at t_{n+1}, F⁰ = F_n.
+//! 2. Sub-iteration k: the structure + charge trial step with the load frozen at
+//!    its generalised-α intermediate value (1 − α_f)Fᵏ + α_f F_n (the integrator
+//!    evaluates every force at t_{n+1−α_f}); then the UVLM on the trial's geometry
+//!    and velocity at t_{n+1} (r = S(x)e, ṙ = S(x)ė at the lattice stations, Eq. 2),
+//!    mapped to the beam by Eq. 5: F̃ᵏ.
+//! 3. Converged when ‖F̃ᵏ − Fᵏ‖ ≤ tol·max(‖F̃ᵏ‖, F_floor); else Fᵏ⁺¹ = Fᵏ + ωₖ(F̃ᵏ − Fᵏ)
+//!    with Aitken's dynamic relaxation ωₖ (Küttler & Wall 2008), ω₀ = ½. The light
+//!    plate's added mass makes plain staggered coupling lag or diverge; the relaxed
+//!    fixed point converges it to the monolithic solution.
+//! 4. Commit both: the beam state and the vortex wake (shed one row, convect).
+//!
+//! # References
+//! - Paper §2.4, Fig. 6; Eqs. 3, 5, 12–13.
+//! - U. Küttler, W. A. Wall, "Fixed-point fluid–structure interaction solvers with
+//!   dynamic relaxation", Comput. Mech. 43 (2008) 61–72.
+
+use serde::{Deserialize, Serialize};
+
+use crate::aero::{AeroError, AeroState, Kinematics, Uvlm};
+use crate::beam::dynamics::{GeneralizedAlpha, NewtonSettings, SecondOrderSystem, State, StepError, Workspace};
+use crate::beam::linalg::{BorderedBandMatrix, SystemMatrix};
+use crate::beam::model::BeamModel;
+use crate::beam::static_solver::{self, StaticSettings};
+use crate::config::HarvesterConfig;
+use crate::piezo::circuit::{Circuit, CircuitOutputs};
+use crate::piezo::patch::Patch;
+
+use super::system::{HarvesterSystem, VOLT};
+
+/// Why the harvester cannot be built or cannot go on.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HarvesterError {
+    /// The configuration is invalid (what and why).
+    Config(String),
+    /// The structural Newton iteration failed.
+    Structure(String),
+    /// The vortex lattice failed.
+    Aero(String),
+    /// The aero–structure sub-iterations did not converge.
+    Coupling {
+        /// Sub-iterations taken.
+        iterations: usize,
+        /// Last relative load change.
+        change: f64,
+    },
+}
+
+impl std::fmt::Display for HarvesterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            HarvesterError::Config(s) => write!(f, "invalid configuration: {s}"),
+            HarvesterError::Structure(s) => write!(f, "structural solver failed: {s}"),
+            HarvesterError::Aero(s) => write!(f, "vortex lattice failed: {s}"),
+            HarvesterError::Coupling { iterations, change } => write!(
+                f,
+                "aero-structure coupling did not converge in {iterations} sub-iterations (last relative change \
+                 {change:.3e}); reduce solver.time_step or raise solver.coupling_max_iterations"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for HarvesterError {}
+
+impl From<AeroError> for HarvesterError {
+    fn from(e: AeroError) -> Self {
+        HarvesterError::Aero(e.to_string())
+    }
+}
+
+impl From<StepError> for HarvesterError {
+    fn from(e: StepError) -> Self {
+        HarvesterError::Structure(e.to_string())
+    }
+}
+
+/// The inputs held over a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInputs {
+    /// Flow speed U [m/s] along +x.
+    pub flow_speed: f64,
+    /// The circuit on the electrodes.
+    pub circuit: Circuit,
+}
+
+/// What one step cost.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepReport {
+    /// Aero–structure sub-iterations (aero evaluations).
+    pub sub_iterations: usize,
+    /// Newton iterations summed over the sub-iterations.
+    pub newton_iterations: usize,
+}
+
+/// The instantaneous outputs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Time t [s].
+    pub time: f64,
+    /// Tip displacement z(L) [m].
+    pub tip_displacement: f64,
+    /// Tip velocity ż(L) [m/s].
+    pub tip_velocity: f64,
+    /// Patch charge Q [C].
+    pub charge: f64,
+    /// Mechanically induced voltage V_p(e) [V] (Eq. 12).
+    pub induced_voltage: f64,
+    /// Terminal voltage, power and currents of the circuit.
+    pub circuit: CircuitOutputs,
+    /// Total aerodynamic force in z [N] (lift, on the full span).
+    pub lift: f64,
+    /// Largest absolute axial strain in the PVDF [-].
+    pub piezo_strain_max: f64,
+}
+
+/// The whole dynamic state (for save/restore: continuing from it is bit-identical).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HarvesterState {
+    /// Beam coordinates and the scaled charge (last), with rates.
+    pub structure: State,
+    /// The vortex lattice's committed state (no lattice in vacuum).
+    pub aero: Option<AeroState>,
+    /// Generalised aerodynamic force at the current time (beam free coordinates).
+    pub aero_force: Vec<f64>,
+    /// Total aerodynamic force in z at the current time [N].
+    pub lift: f64,
+}
+
+/// The coupled harvester.
+#[derive(Clone)]
+pub struct Harvester {
+    config: HarvesterConfig,
+    beam: BeamModel,
+    patch: Option<Patch>,
+    integrator: GeneralizedAlpha,
+    uvlm: Option<Uvlm>,
+    state: HarvesterState,
+    ws: Workspace<BorderedBandMatrix>,
+    force_scale: f64,
+    kin: Kinematics,
+}
+
+impl Harvester {
+    /// Builds mesh, patch, lattice and the initial state of `config` (paper §3:
+    /// straight, or the released static deflection; the start-up force active on
+    /// [0, excitation.duration)).
+    ///
+    /// The initial charge is the one a resistive load leaves after the beam was held
+    /// in its initial shape: V = 0, Q₀ = C^S V_p(e₀).
+    pub fn new(config: &HarvesterConfig) -> Result<Self, HarvesterError> {
+        let mut beam = BeamModel::from_config(config);
+        if config.excitation.force != 0.0 && config.excitation.duration > 0.0 {
+            beam.add_excitation(&config.excitation);
+        }
+        let patch = Patch::from_config(config, &beam);
+        let s = &config.solver;
+        let integrator = GeneralizedAlpha::new(
+            s.rho_inf,
+            NewtonSettings { tolerance: s.newton_tolerance, max_iterations: s.newton_max_iterations },
+        );
+        let uvlm = if config.fluid.density > 0.0 { Some(Uvlm::from_config(config)?) } else { None };
+        let force_scale = beam.sections.bare.ei / (config.beam.length * config.beam.length);
+
+        let q0 = static_solver::initial_state(&beam, &config.initial, &StaticSettings::default())
+            .map_err(|e| HarvesterError::Config(format!("initial deflection: {e}")))?
+            .q;
+        let n = beam.dim();
+        let mut q = q0;
+        if let Some(p) = &patch {
+            let vp = p.voltage(&beam, &q);
+            q.push(vp / VOLT); // ξ = Q/(C^S·1 V) with Q = C^S V_p
+        }
+        let dim = q.len();
+        let structure = State { t: 0.0, q, v: vec![0.0; dim], a: vec![0.0; dim] };
+        let stations = uvlm.as_ref().map(|u| u.stations().to_vec()).unwrap_or_default();
+        let kin = Kinematics { position: vec![[0.0; 2]; stations.len()], velocity: vec![[0.0; 2]; stations.len()] };
+        let aero = uvlm.as_ref().map(|u| u.state().clone());
+        let state = HarvesterState { structure, aero, aero_force: vec![0.0; n], lift: 0.0 };
+        let ws = Workspace::new(&HarvesterSystem {
+            beam: &beam,
+            patch: patch.as_ref(),
+            circuit: Circuit::Resistive { load: 1.0, leakage: 1.0 },
+            aero: &state.aero_force,
+            force_scale,
+            time_scale: s.time_step,
+        });
+        let mut h = Self { config: config.clone(), beam, patch, integrator, uvlm, state, ws, force_scale, kin };
+        h.state.structure.a = h.consistent_acceleration()?;
+        Ok(h)
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &HarvesterConfig {
+        &self.config
+    }
+
+    /// The beam model.
+    pub fn beam(&self) -> &BeamModel {
+        &self.beam
+    }
+
+    /// The patch, if any.
+    pub fn patch(&self) -> Option<&Patch> {
+        self.patch.as_ref()
+    }
+
+    /// The vortex lattice (none in vacuum).
+    pub fn uvlm(&self) -> Option<&Uvlm> {
+        self.uvlm.as_ref()
+    }
+
+    /// Current time [s].
+    pub fn time(&self) -> f64 {
+        self.state.structure.t
+    }
+
+    /// The whole state.
+    pub fn state(&self) -> &HarvesterState {
+        &self.state
+    }
+
+    /// Restores a state saved from a harvester of the same configuration.
+    pub fn set_state(&mut self, state: HarvesterState) -> Result<(), HarvesterError> {
+        let dim = self.state.structure.q.len();
+        let s = &state.structure;
+        if s.q.len() != dim || s.v.len() != dim || s.a.len() != dim || state.aero_force.len() != self.beam.dim() {
+            return Err(HarvesterError::Config("state does not fit this configuration".into()));
+        }
+        match (&mut self.uvlm, &state.aero) {
+            (Some(u), Some(a)) => u.set_state(a.clone())?,
+            (None, None) => {}
+            _ => return Err(HarvesterError::Config("state and configuration disagree on the fluid".into())),
+        }
+        self.state = state;
+        Ok(())
+    }
+
+    /// The circuit of the configuration with load R.
+    pub fn resistive(&self, load: f64) -> Circuit {
+        Circuit::Resistive { load, leakage: self.config.circuit.internal_resistance }
+    }
+
+    fn system<'a>(&'a self, circuit: Circuit) -> HarvesterSystem<'a> {
+        HarvesterSystem {
+            beam: &self.beam,
+            patch: self.patch.as_ref(),
+            circuit,
+            aero: &self.state.aero_force,
+            force_scale: self.force_scale,
+            time_scale: self.config.solver.time_step,
+        }
+    }
+
+    /// Beam accelerations from M a = F_ext + F_elec + F_aero − F_int at the current
+    /// state (the charge's "acceleration" is an integrator variable: 0).
+    fn consistent_acceleration(&self) -> Result<Vec<f64>, HarvesterError> {
+        let s = &self.state.structure;
+        let sys = self.system(self.resistive(self.config.circuit.load_resistance));
+        let dim = sys.dim();
+        let n = self.beam.dim();
+        let (mut fi, mut fe) = (vec![0.0; dim], vec![0.0; dim]);
+        sys.forces(s.t, &s.q, &s.v, &mut fi, &mut fe, None);
+        let mut m = self.beam.mass_matrix().clone();
+        m.factor().map_err(|e| HarvesterError::Structure(e.to_string()))?;
+        let mut a: Vec<f64> = (0..n).map(|i| fe[i] - fi[i]).collect();
+        m.solve_in_place(&mut a);
+        a.resize(dim, 0.0);
+        Ok(a)
+    }
+
+    /// Positions r = S(x)e and velocities ṙ = S(x)ė of the lattice stations (Eq. 2).
+    fn kinematics_into(beam: &BeamModel, uvlm: &Uvlm, s: &State, kin: &mut Kinematics) {
+        for (k, &x) in uvlm.stations().iter().enumerate() {
+            kin.position[k] = beam.position(&s.q, x);
+            kin.velocity[k] = beam.velocity(&s.v, x);
+        }
+    }
+
+    /// Generalised force of the last aero evaluation (Eq. 5) into `out`; its lift.
+    fn map_loads(beam: &BeamModel, uvlm: &Uvlm, out: &mut [f64]) -> f64 {
+        out.fill(0.0);
+        let loads = uvlm.loads();
+        let mut f = vec![[0.0; 2]; loads.m];
+        loads.section_forces_into(&mut f);
+        for (x, fk) in loads.station.iter().zip(&f) {
+            beam.add_point_load(*x, *fk, out);
+        }
+        loads.total[2]
+    }
+
+    /// Advances by `dt` [s] with the inputs held.
+    pub fn step(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(HarvesterError::Config(format!("time step {dt} must be positive")));
+        }
+        if !(inputs.flow_speed >= 0.0 && inputs.flow_speed.is_finite()) {
+            return Err(HarvesterError::Config(format!("flow speed {} must be ≥ 0", inputs.flow_speed)));
+        }
+        let af = self.integrator.alpha_f;
+        let n = self.beam.dim();
+        let tol = self.config.solver.coupling_tolerance;
+        let max_iter = self.config.solver.coupling_max_iterations.max(1);
+        let f_n = self.state.aero_force.clone();
+        let mut report = StepReport::default();
+
+        let Some(mut uvlm) = self.uvlm.take() else {
+            // Vacuum: no aerodynamic load, one structural step.
+            let sys = HarvesterSystem {
+                beam: &self.beam,
+                patch: self.patch.as_ref(),
+                circuit: inputs.circuit,
+                aero: &self.state.aero_force,
+                force_scale: self.force_scale,
+                time_scale: self.config.solver.time_step,
+            };
+            let trial = self.integrator.trial_step(&sys, &self.state.structure, dt, &mut self.ws)?;
+            report.newton_iterations = trial.report.iterations;
+            trial.commit(&mut self.state.structure);
+            return Ok(report);
+        };
+
+        let freestream = [inputs.flow_speed, 0.0, 0.0];
+        let floor = 1e-3 * self.force_scale;
+        let mut f_k = f_n.clone(); // guess of F_{n+1}
+        let mut frozen = vec![0.0; n];
+        let mut f_eval = vec![0.0; n];
+        let (mut r_prev, mut omega): (Option<Vec<f64>>, f64) = (None, 0.5);
+        let mut guess: Option<Vec<f64>> = None;
+        let result = loop {
+            for i in 0..n {
+                frozen[i] = (1.0 - af) * f_k[i] + af * f_n[i];
+            }
+            let sys = HarvesterSystem {
+                beam: &self.beam,
+                patch: self.patch.as_ref(),
+                circuit: inputs.circuit,
+                aero: &frozen,
+                force_scale: self.force_scale,
+                time_scale: self.config.solver.time_step,
+            };
+            let trial = match guess.take() {
+                Some(g) => self.integrator.trial_step_from(&sys, &self.state.structure, dt, g, &mut self.ws),
+                None => self.integrator.trial_step(&sys, &self.state.structure, dt, &mut self.ws),
+            };
+            let trial = match trial {
+                Ok(t) => t,
+                Err(e) => break Err(HarvesterError::from(e)),
+            };
+            report.newton_iterations += trial.report.iterations;
+            report.sub_iterations += 1;
+            Self::kinematics_into(&self.beam, &uvlm, &trial.state, &mut self.kin);
+            if let Err(e) = uvlm.evaluate(&self.kin, freestream, dt) {
+                break Err(e.into());
+            }
+            let lift = Self::map_loads(&self.beam, &uvlm, &mut f_eval);
+            let r: Vec<f64> = f_eval.iter().zip(&f_k).map(|(a, b)| a - b).collect();
+            let rn = norm(&r);
+            let scale = norm(&f_eval).max(floor);
+            if rn <= tol * scale {
+                break Ok((trial, lift));
+            }
+            if report.sub_iterations >= max_iter {
+                break Err(HarvesterError::Coupling { iterations: report.sub_iterations, change: rn / scale });
+            }
+            // Aitken's Δ² relaxation on the load residual.
+            if let Some(rp) = &r_prev {
+                let dr: Vec<f64> = r.iter().zip(rp).map(|(a, b)| a - b).collect();
+                let dd = dot(&dr, &dr);
+                if dd > 0.0 {
+                    omega = (-omega * dot(rp, &dr) / dd).clamp(-2.0, 2.0);
+                    if omega.abs() < 1e-3 {
+                        omega = 1e-3f64.copysign(omega);
+                    }
+                }
+            }
+            for i in 0..n {
+                f_k[i] += omega * r[i];
+            }
+            guess = Some(trial.state.a.clone());
+            r_prev = Some(r);
+        };
+        let outcome = result.and_then(|(trial, lift)| {
+            uvlm.commit()?;
+            Ok((trial, lift))
+        });
+        let (trial, lift) = match outcome {
+            Ok(v) => v,
+            Err(e) => {
+                self.uvlm = Some(uvlm);
+                return Err(e);
+            }
+        };
+        trial.commit(&mut self.state.structure);
+        self.state.aero_force.copy_from_slice(&f_eval);
+        self.state.lift = lift;
+        self.state.aero = Some(uvlm.state().clone());
+        self.uvlm = Some(uvlm);
+        Ok(report)
+    }
+
+    /// The instantaneous outputs with the circuit `circuit`.
+    pub fn snapshot(&self, circuit: Circuit) -> Snapshot {
+        let s = &self.state.structure;
+        let n = self.beam.dim();
+        let l = self.beam.length();
+        let (charge, charge_rate, vp, c_s, strain) = match &self.patch {
+            Some(p) => {
+                let qs = p.capacitance * VOLT;
+                (qs * s.q[n], qs * s.v[n], p.voltage(&self.beam, &s.q[..n]), p.capacitance, p.peak_strain(&self.beam, &s.q[..n]))
+            }
+            None => (0.0, 0.0, 0.0, 1.0, 0.0),
+        };
+        let circuit_out = if self.patch.is_some() {
+            circuit.outputs(charge, charge_rate, vp, c_s)
+        } else {
+            CircuitOutputs::default()
+        };
+        Snapshot {
+            time: s.t,
+            tip_displacement: self.beam.position(&s.q[..n], l)[1],
+            tip_velocity: self.beam.velocity(&s.v[..n], l)[1],
+            charge,
+            induced_voltage: vp,
+            circuit: circuit_out,
+            lift: self.state.lift,
+            piezo_strain_max: strain,
+        }
+    }
+
+    /// Electromechanical energy of the patch, Q²/(2C^S) − Q V_p [J] (0 without one).
+    pub fn electric_energy(&self) -> f64 {
+        let Some(p) = &self.patch else { return 0.0 };
+        let s = &self.state.structure;
+        let n = self.beam.dim();
+        let q = p.capacitance * VOLT * s.q[n];
+        q * q / (2.0 * p.capacitance) - q * p.voltage(&self.beam, &s.q[..n])
+    }
+
+    /// Kinetic + strain energy of the beam [J].
+    pub fn mechanical_energy(&self) -> f64 {
+        let s = &self.state.structure;
+        let n = self.beam.dim();
+        self.beam.kinetic_energy(&s.v[..n]) + self.beam.strain_energy(&s.q[..n])
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
