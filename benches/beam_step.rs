@@ -39,8 +39,11 @@ fn bench(c: &mut Criterion) {
         let model = BeamModel::from_config(&config);
         let state = moving_state(&model, &ga, h);
         let mut ws = Workspace::new(&model);
-        let iterations = ga.trial_step(&model, &state, h, &mut ws).unwrap().report.iterations;
-        eprintln!("beam_step/{name}: {iterations} Newton iterations per step");
+        let report = ga.trial_step(&model, &state, h, &mut ws).unwrap().report;
+        eprintln!(
+            "beam_step/{name}: {} Newton iterations, {} tangent factorisations per step",
+            report.iterations, report.factorisations
+        );
         c.bench_function(&format!("beam_step/{name}/generalised_alpha_step"), |b| {
             b.iter(|| black_box(ga.trial_step(&model, black_box(&state), h, &mut ws).unwrap()))
         });

@@ -20,6 +20,12 @@
 //! c_m = (1 − α_m)/(βh²), c_c = (1 − α_f)γ/(βh), c_k = 1 − α_f, where
 //! K = ∂(f − g)/∂q and C = ∂(f − g)/∂q̇.
 //!
+//! A Newton iteration reuses the previous iteration's factorised matrix when the
+//! residual has already dropped by more than 20× and is small (the tangent has
+//! hardly changed), and undoes a reused step that does not reduce the residual;
+//! otherwise it rebuilds the tangent: full Newton far from the solution, one
+//! assembly and factorisation per step near it.
+//!
 //! Convergence: ‖r‖ ≤ tol·(‖M a_{n+1−α_m}‖ + ‖g‖) + floor, with the system's
 //! absolute floor ([`SecondOrderSystem::force_floor`], at the round-off level of its
 //! internal forces) so that the test is relative and always reachable.
@@ -217,8 +223,11 @@ pub struct NewtonSettings {
 /// What a converged step cost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepReport {
-    /// Newton iterations (factorisations) taken.
+    /// Newton iterations (linear solves) taken.
     pub iterations: usize,
+    /// Tangent assemblies + factorisations among them (the others reused the
+    /// factorised matrix).
+    pub factorisations: usize,
     /// Final residual norm.
     pub residual: f64,
     /// The residual scale ‖M a‖ + ‖g‖ of the convergence test.
@@ -315,6 +324,16 @@ pub struct GeneralizedAlpha {
     pub newton: NewtonSettings,
 }
 
+/// A Newton iteration reuses the factorised matrix of the previous one when that
+/// iteration reduced the residual by more than this factor and the residual is
+/// below this fraction of the residual scale (quadratic convergence well under
+/// way: the tangent has hardly changed, and the reused matrix still contracts by
+/// ≪ 1 per iteration). Otherwise — or if a reused step fails to reduce the
+/// residual, which is then undone — the tangent is rebuilt. Measured: with stiff
+/// axial oscillations of large amplitude in the state, reuse on the contraction
+/// test alone diverged.
+const REUSE_CONTRACTION: f64 = 0.05;
+
 fn norm(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
@@ -395,6 +414,14 @@ impl GeneralizedAlpha {
         let floor = system.force_floor();
         let bh2 = beta * h * h;
         let mut last = (f64::INFINITY, 0.0);
+        let (mut factorised, mut factorisations, mut previous) = (false, 0, f64::INFINITY);
+        // Iteration 0 (the predictor) never converges in practice: it builds the
+        // tangent with the forces. Later iterations first check the residual with
+        // forces only, and then either reuse the factorised matrix (see
+        // `REUSE_CONTRACTION`) or rebuild it. A reused step that does not reduce the
+        // residual is undone and redone with a fresh tangent.
+        let mut rebuild = true;
+        let mut undo: Option<Vec<f64>> = None;
         for it in 0..=self.newton.max_iterations {
             for i in 0..n {
                 q[i] = state.q[i] + h * state.v[i] + h * h * (0.5 - beta) * state.a[i] + bh2 * a[i];
@@ -403,16 +430,11 @@ impl GeneralizedAlpha {
                 ws.vf[i] = (1.0 - af) * v[i] + af * state.v[i];
                 ws.am[i] = (1.0 - am_) * a[i] + am_ * state.a[i];
             }
-            // Iteration 0 (the predictor) never converges in practice: build the
-            // tangent with the forces. Later iterations first check the residual
-            // with forces only and build the tangent only if another iteration is
-            // needed (the force is then recomputed with it, which is cheap).
             let has_more = it < self.newton.max_iterations;
-            let mut tangent_built = false;
-            if it == 0 && has_more {
+            let tangent_built = rebuild && has_more;
+            if tangent_built {
                 ws.matrix.set_zero();
                 system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, Some((c, &mut ws.matrix)));
-                tangent_built = true;
             } else {
                 system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, None);
             }
@@ -423,19 +445,46 @@ impl GeneralizedAlpha {
             let res = norm(&ws.r);
             let scale = norm(&ws.ma) + norm(&ws.f_ext);
             last = (res, scale);
+            if let Some(before) = undo.take() {
+                if !(res < previous) {
+                    a = before;
+                    rebuild = true;
+                    continue;
+                }
+            }
             if res <= self.newton.tolerance * scale + floor {
                 let state = State { t: state.t + h, q, v, a };
-                return Ok(Trial { state, report: StepReport { iterations: it, residual: res, scale } });
+                let report = StepReport { iterations: it, factorisations, residual: res, scale };
+                return Ok(Trial { state, report });
             }
             if !has_more || !res.is_finite() {
                 break;
             }
-            if !tangent_built {
-                ws.matrix.set_zero();
-                system.forces(tf, &ws.qf, &ws.vf, &mut ws.f_int, &mut ws.f_ext, Some((c, &mut ws.matrix)));
+            let reuse = !tangent_built
+                && factorised
+                && res < REUSE_CONTRACTION * previous
+                && res < REUSE_CONTRACTION * scale;
+            if reuse {
+                undo = Some(a.clone());
+            } else {
+                if !tangent_built {
+                    ws.matrix.set_zero();
+                    system.forces(
+                        tf,
+                        &ws.qf,
+                        &ws.vf,
+                        &mut ws.f_int,
+                        &mut ws.f_ext,
+                        Some((c, &mut ws.matrix)),
+                    );
+                }
+                ws.matrix.factor().map_err(StepError::Singular)?;
+                factorised = true;
+                factorisations += 1;
             }
+            previous = res;
+            rebuild = false;
             // ∂r/∂a_{n+1} = βh²(c_m M + c_c C + c_k K): Δq = −S⁻¹r, Δa = Δq/(βh²).
-            ws.matrix.factor().map_err(StepError::Singular)?;
             ws.matrix.solve_in_place(&mut ws.r);
             for i in 0..n {
                 a[i] -= ws.r[i] / bh2;

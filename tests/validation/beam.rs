@@ -305,17 +305,19 @@ fn undamped_free_vibration_conserves_energy() {
     let ga = GeneralizedAlpha::new(1.0, NewtonSettings { tolerance: 1e-10, max_iterations: 20 });
     let mut ws = Workspace::new(&m);
     let e0 = m.strain_energy(&state.q);
-    let (mut worst, mut iterations, mut z_min) = (0.0f64, 0, f64::INFINITY);
+    let (mut worst, mut iterations, mut factorisations, mut z_min) = (0.0f64, 0, 0, f64::INFINITY);
     for _ in 0..10_000 {
         let r = ga.step(&m, &mut state, 1e-4, &mut ws).unwrap_or_else(|e| panic!("beam::dynamics: {e}"));
         iterations += r.iterations;
+        factorisations += r.factorisations;
         let e = m.strain_energy(&state.q) + m.kinetic_energy(&state.v);
         worst = worst.max(((e - e0) / e0).abs());
         z_min = z_min.min(m.position(&state.q, L)[1]);
     }
     println!(
-        "energy: E0 = {e0:.6e} J, max |ΔE|/E0 = {worst:.2e} over 1 s, min tip z = {z_min:.4} m, {:.2} Newton iterations/step",
-        iterations as f64 / 1e4
+        "energy: E0 = {e0:.6e} J, max |ΔE|/E0 = {worst:.2e} over 1 s, min tip z = {z_min:.4} m, {:.2} Newton iterations and {:.2} factorisations per step",
+        iterations as f64 / 1e4,
+        factorisations as f64 / 1e4
     );
     assert!(z_min < -0.03, "validation: the beam did not swing through (min z {z_min})");
     assert!(worst < 1e-3, "beam::dynamics/element: energy drift {worst:.2e} > 0.1 %");
@@ -366,19 +368,26 @@ fn damped_cantilever(zeta: f64) -> BeamModel {
 }
 
 /// Rayleigh damping from ζ₁ = ζ₂ = 0.02 (paper Eq. 14): released at rest from the
-/// first mode shape (tip at 1 mm, linear range, so only mode 1 is excited), the tip
-/// response decays with the logarithmic decrement δ = 2πζ/√(1 − ζ²). Reference: the
-/// requested ζ = 0.02; tolerance 2 %.
+/// static shape under the mode-1 inertia load pattern s·Mφ₁ (linearly exactly
+/// φ₁·s/ω₁², tip at 1 mm; the static solve also relaxes the second-order axial
+/// strain w'²/2 that the linear mode shape itself would carry, ~2 N of axial force
+/// that would excite the undamped axial modes), so only mode 1 is excited. The tip
+/// response decays with the logarithmic decrement δ = 2πζ/√(1 − ζ²). Reference:
+/// the requested ζ = 0.02; tolerance 2 %.
 #[test]
 fn log_decrement_matches_modal_damping_ratio() {
     let zeta = 0.02;
     let m = damped_cantilever(zeta);
     let (alpha, beta) = m.rayleigh();
     let md = modes(&m);
-    let phi = md.shapes.column(0);
+    let phi: Vec<f64> = md.shapes.column(0).iter().copied().collect();
     let tip_z = m.dofs.free_index[m.mesh.nodes.last().unwrap().position + 1].unwrap();
-    let scale = 1e-3 / phi[tip_z];
-    let q0: Vec<f64> = m.reference().iter().enumerate().map(|(i, r)| r + scale * phi[i]).collect();
+    let s = 1e-3 * md.omega[0].powi(2) / phi[tip_z];
+    let mut load = vec![0.0; m.dim()];
+    m.mass_matrix().mul_add(s, &phi, &mut load);
+    let q0 = static_solver::solve(&m, &load, &StaticSettings::default())
+        .unwrap_or_else(|e| panic!("beam::static_solver: {e}"))
+        .q;
     let (zeta_measured, peaks) = measured_zeta(&m, q0);
     let err = zeta_measured / zeta - 1.0;
     println!(
