@@ -446,7 +446,7 @@ impl GeneralizedAlpha {
             let scale = norm(&ws.ma) + norm(&ws.f_ext);
             last = (res, scale);
             if let Some(before) = undo.take() {
-                if !(res < previous) {
+                if res >= previous || res.is_nan() {
                     a = before;
                     rebuild = true;
                     continue;
