@@ -55,6 +55,28 @@ pub trait SystemMatrix: MatrixAdd + Clone {
     fn solve_in_place(&self, b: &mut [f64]);
 }
 
+/// Dot product with four independent accumulators (band rows are short, so a
+/// single accumulator would make the loop latency-bound; Rust does not reassociate
+/// float sums by itself).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut tail = 0.0;
+    for (x, y) in ra.iter().zip(rb) {
+        tail += x * y;
+    }
+    (acc[0] + acc[2]) + (acc[1] + acc[3]) + tail
+}
+
 /// A general band matrix, row-major by diagonals: entry (i, j) with
 /// −kl ≤ j − i ≤ ku is stored at `data[i·(kl+ku+1) + j − i + kl]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -94,16 +116,12 @@ impl BandMatrix {
 
     /// `y += s · A x` (for an unfactorised matrix).
     pub fn mul_add(&self, s: f64, x: &[f64], y: &mut [f64]) {
-        let w = self.width();
-        for i in 0..self.n {
-            let j0 = i.saturating_sub(self.kl);
-            let j1 = (i + self.ku).min(self.n - 1);
-            let row = &self.data[i * w..(i + 1) * w];
-            let mut acc = 0.0;
-            for j in j0..=j1 {
-                acc += row[j + self.kl - i] * x[j];
-            }
-            y[i] += s * acc;
+        let (n, kl, ku, w) = (self.n, self.kl, self.ku, self.width());
+        for i in 0..n {
+            let j0 = i.saturating_sub(kl);
+            let j1 = (i + ku).min(n - 1);
+            let start = i * (w - 1) + kl;
+            y[i] += s * dot(&self.data[start + j0..=start + j1], &x[j0..=j1]);
         }
     }
 
@@ -191,14 +209,12 @@ impl SystemMatrix for BandMatrix {
         let off = |r: usize| r * (w - 1) + kl;
         for i in 0..n {
             let j0 = i.saturating_sub(kl);
-            let row = &self.data[off(i) + j0..off(i) + i];
-            let acc: f64 = row.iter().zip(&b[j0..i]).map(|(l, y)| l * y).sum();
+            let acc = dot(&self.data[off(i) + j0..off(i) + i], &b[j0..i]);
             b[i] -= acc;
         }
         for i in (0..n).rev() {
             let j1 = (i + ku).min(n - 1);
-            let row = &self.data[off(i) + i + 1..=off(i) + j1];
-            let acc: f64 = row.iter().zip(&b[i + 1..=j1]).map(|(u, x)| u * x).sum();
+            let acc = dot(&self.data[off(i) + i + 1..=off(i) + j1], &b[i + 1..=j1]);
             b[i] = (b[i] - acc) / self.data[off(i) + i];
         }
     }
