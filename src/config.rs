@@ -203,6 +203,10 @@ pub struct CircuitConfig {
     pub load_resistance: f64,
     /// Internal (leakage) resistance r [Ω] of the patch. Table 2: 400 MΩ.
     pub internal_resistance: f64,
+    /// External-circuit port: when true the load R is replaced by an external circuit
+    /// (another FMU) that imposes the terminal voltage; the model then returns the
+    /// current into that circuit. The paper's harvester: false (the load R).
+    pub external: bool,
 }
 
 impl Default for CircuitConfig {
@@ -214,7 +218,7 @@ impl Default for CircuitConfig {
 impl CircuitConfig {
     /// Table 2.
     pub fn paper_default() -> Self {
-        Self { load_resistance: 1.0e6, internal_resistance: 4.0e8 }
+        Self { load_resistance: 1.0e6, internal_resistance: 4.0e8, external: false }
     }
 }
 

@@ -22,5 +22,9 @@
 pub mod aero;
 pub mod beam;
 pub mod config;
+pub mod fmi2;
+pub mod model;
+pub mod presets;
+pub mod variables;
 
 pub use config::HarvesterConfig;

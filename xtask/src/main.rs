@@ -3,8 +3,13 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::time::Instant;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+
+mod fmu;
+mod libclang;
+mod run;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "FlutterHarvester build, test and packaging tasks")]
@@ -15,15 +20,46 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// The whole test suite: fmt check, clippy -D warnings, docs, cargo test, and the
-    /// release-mode validation target.
+    /// The whole test suite: fmt check, clippy -D warnings, docs, the FMU, cargo test
+    /// (unit + tests/fmu_*.rs against the built .fmu), the release-mode validation
+    /// target, and the fmpy/pytest bench in tests/python (own venv in target/venv).
     Test,
+    /// Regenerates the committed generated files (modelDescription/modelDescription.xml).
+    Codegen,
+    /// Builds target/fmu/FlutterHarvester.fmu (release cdylib, model description,
+    /// documentation, reference results).
+    Fmu,
+    /// Builds the FMU and simulates it through its FMI interface: CSV, PNG, summary.
+    Run(run::RunArgs),
+}
+
+/// Shared by `run` and the packager's reference run.
+#[derive(Args, Clone, Debug)]
+pub struct Scenario {
+    /// Preset (paper, free_vibration, coarse).
+    #[arg(long, default_value = "paper")]
+    pub preset: String,
+    /// Flow speed [m/s] (default: the preset's fluid.flow_speed).
+    #[arg(long)]
+    pub flow_speed: Option<f64>,
+    /// Load resistance [Ohm] (default: the preset's circuit.load_resistance).
+    #[arg(long)]
+    pub load_resistance: Option<f64>,
+    /// Simulated time [s].
+    #[arg(long, default_value_t = 2.0)]
+    pub duration: f64,
+    /// Communication step [s].
+    #[arg(long, default_value_t = 1e-3)]
+    pub step: f64,
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.task {
         Task::Test => test(),
+        Task::Codegen => codegen(),
+        Task::Fmu => fmu::build().map(drop),
+        Task::Run(args) => run::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -35,39 +71,133 @@ fn main() -> ExitCode {
 }
 
 /// The workspace root (the parent of this crate's manifest directory).
-fn root() -> PathBuf {
+pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask lives in the workspace").to_path_buf()
 }
 
-fn cargo() -> Command {
+/// The target directory.
+pub fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| root().join("target"))
+}
+
+pub fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     c.current_dir(root());
     c
 }
 
 /// Runs a command, echoing it, and fails with its name when it fails.
-fn run(what: &str, cmd: &mut Command) -> Result<(), String> {
+pub fn run_cmd(what: &str, cmd: &mut Command) -> Result<(), String> {
     eprintln!("\n==> {what}");
     let status = cmd.status().map_err(|e| format!("{what}: cannot start: {e}"))?;
     if status.success() { Ok(()) } else { Err(format!("{what}: failed ({status})")) }
 }
 
+const MODEL_DESCRIPTION: &str = "modelDescription/modelDescription.xml";
+
+fn codegen() -> Result<(), String> {
+    let path = root().join(MODEL_DESCRIPTION);
+    let xml = flutter_harvester::variables::model_description_xml();
+    let old = std::fs::read_to_string(&path).unwrap_or_default();
+    if old == xml {
+        eprintln!("{MODEL_DESCRIPTION} is up to date");
+        return Ok(());
+    }
+    std::fs::create_dir_all(path.parent().expect("has a parent")).map_err(|e| e.to_string())?;
+    std::fs::write(&path, xml).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!("wrote {MODEL_DESCRIPTION}");
+    Ok(())
+}
+
 fn test() -> Result<(), String> {
-    run("cargo fmt --check", cargo().args(["fmt", "--all", "--", "--check"]))?;
-    run(
+    let t0 = Instant::now();
+    let mut timings: Vec<(&str, f64)> = Vec::new();
+    let mut lap = |name: &'static str, t: &mut Instant| {
+        timings.push((name, t.elapsed().as_secs_f64()));
+        *t = Instant::now();
+    };
+    let mut t = Instant::now();
+    // fmi/fmi-sys (dev-dependencies) run bindgen, which needs libclang.
+    let libclang = libclang::ensure()?;
+    let with_clang = |mut c: Command| {
+        c.env("LIBCLANG_PATH", &libclang);
+        c
+    };
+    lap("libclang", &mut t);
+    run_cmd("cargo fmt --check", cargo().args(["fmt", "--all", "--", "--check"]))?;
+    run_cmd(
         "cargo clippy -D warnings",
-        cargo().args(["clippy", "--workspace", "--all-targets", "--all-features", "--", "-D", "warnings"]),
+        with_clang(cargo()).args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--all-features",
+            "--",
+            "-D",
+            "warnings",
+        ]),
     )?;
-    run(
+    lap("fmt + clippy", &mut t);
+    run_cmd(
         "cargo doc (warnings denied)",
-        cargo()
+        with_clang(cargo())
             .args(["doc", "--workspace", "--no-deps", "--all-features"])
             .env("RUSTDOCFLAGS", "-D warnings"),
     )?;
-    run("cargo test (unit + integration, debug)", cargo().args(["test", "--workspace"]))?;
-    run(
-        "cargo test --release --test validation",
-        cargo().args(["test", "--release", "--features", "validation", "--test", "validation"]),
+    lap("doc", &mut t);
+    let fmu = fmu::build()?;
+    lap("fmu", &mut t);
+    run_cmd(
+        "cargo test (unit + integration, debug)",
+        with_clang(cargo()).args(["test", "--workspace"]).env("FLUTTER_HARVESTER_FMU", &fmu),
     )?;
+    lap("cargo test", &mut t);
+    run_cmd(
+        "cargo test --release --test validation",
+        with_clang(cargo()).args(["test", "--release", "--features", "validation", "--test", "validation"]),
+    )?;
+    lap("validation", &mut t);
+    python_tests(&fmu)?;
+    lap("pytest", &mut t);
+    eprintln!("\n==> timings");
+    for (name, secs) in &timings {
+        eprintln!("  {name:<14} {secs:7.1} s");
+    }
+    eprintln!("  {:<14} {:7.1} s", "total", t0.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The Python packages of the fmpy bench.
+const PYTHON_REQUIREMENTS: &[&str] = &["fmpy", "pytest", "fmu-manipulation-toolbox"];
+
+fn python_tests(fmu: &Path) -> Result<(), String> {
+    let venv = target_dir().join("venv");
+    let python = venv.join("bin").join("python");
+    let marker = venv.join(".flutter-harvester-requirements");
+    let wanted = PYTHON_REQUIREMENTS.join("\n");
+    if std::fs::read_to_string(&marker).ok().as_deref() != Some(wanted.as_str()) {
+        if !python.exists() {
+            run_cmd("python3 -m venv target/venv", Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
+        }
+        run_cmd(
+            "pip install (fmpy bench)",
+            Command::new(&python).args(["-m", "pip", "install", "--quiet"]).args(PYTHON_REQUIREMENTS),
+        )?;
+        std::fs::write(&marker, wanted).map_err(|e| e.to_string())?;
+    } else {
+        eprintln!("\n==> reusing target/venv");
+    }
+    eprintln!("\n==> pytest tests/python");
+    let status = Command::new(&python)
+        .args(["-m", "pytest", "-v", "tests/python"])
+        .current_dir(root())
+        .env("FLUTTER_HARVESTER_FMU", fmu)
+        .env("PATH", format!("{}:{}", venv.join("bin").display(), std::env::var("PATH").unwrap_or_default()))
+        .status()
+        .map_err(|e| format!("pytest: cannot start: {e}"))?;
+    match status.code() {
+        Some(0) => Ok(()),
+        Some(5) => Err("pytest collected no tests (exit code 5): tests/python must not be empty".into()),
+        _ => Err(format!("pytest failed ({status})")),
+    }
 }

@@ -1,0 +1,278 @@
+//! The instance data and the one entry guard every call goes through.
+
+use std::ffi::{CStr, CString, c_char};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use super::states::{Func, State, describe};
+use super::types::*;
+use crate::model::{Model, ModelError, Physics};
+
+/// Marks a live instance (a cheap guard against stale or foreign pointers).
+const MAGIC: u64 = 0x464c_5554_5445_5231; // "FLUTTER1"
+
+/// Log category indices, in the order of [`crate::variables::xml_consts::LOG_CATEGORIES`].
+#[derive(Clone, Copy, Debug)]
+#[repr(usize)]
+pub enum Category {
+    /// logEvents.
+    Events = 0,
+    /// logStatusWarning.
+    Warning,
+    /// logStatusDiscard.
+    Discard,
+    /// logStatusError.
+    Error,
+    /// logStatusFatal.
+    Fatal,
+    /// logCalls.
+    Calls,
+}
+
+/// The category names as C strings (same order as [`Category`]).
+pub const CATEGORY_NAMES: [&CStr; 6] = [
+    c"logEvents",
+    c"logStatusWarning",
+    c"logStatusDiscard",
+    c"logStatusError",
+    c"logStatusFatal",
+    c"logCalls",
+];
+
+/// One FMU instance: everything it needs, nothing global.
+pub struct Instance<P: Physics> {
+    magic: u64,
+    name: CString,
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    logging_on: bool,
+    categories: [bool; 6],
+    /// Where the instance is in the FMI state machine.
+    pub state: State,
+    /// The model.
+    pub model: Model<P>,
+    /// Backing store of the strings returned by fmi2GetString (valid until the next call).
+    pub strings: Vec<CString>,
+    /// Status of the last fmi2DoStep (for fmi2GetStatus(fmi2DoStepStatus)).
+    pub last_step_status: fmi2Status,
+}
+
+/// What a function body reports on failure.
+pub type Outcome = Result<fmi2Status, ModelError>;
+
+impl<P: Physics> Instance<P> {
+    /// A new instance in state `Instantiated`.
+    pub fn new(name: CString, callbacks: &fmi2CallbackFunctions, logging_on: bool) -> Self {
+        Self {
+            magic: MAGIC,
+            name,
+            logger: callbacks.logger,
+            env: callbacks.componentEnvironment,
+            logging_on,
+            categories: [true; 6],
+            state: State::Instantiated,
+            model: Model::new(),
+            strings: Vec::new(),
+            last_step_status: FMI2_OK,
+        }
+    }
+
+    /// Sends `message` to the importer's logger when the category is on; errors and
+    /// fatal errors are always sent.
+    pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
+        let always = matches!(category, Category::Error | Category::Fatal);
+        if !(always || (self.logging_on && self.categories[category as usize])) {
+            return;
+        }
+        log_to(self.logger, self.env, &self.name, status, category, message);
+    }
+
+    /// fmi2SetDebugLogging: `names` empty means all categories.
+    pub fn set_debug_logging(&mut self, on: bool, names: &[&str]) -> Result<(), ModelError> {
+        self.logging_on = on;
+        if names.is_empty() {
+            self.categories = [on; 6];
+            return Ok(());
+        }
+        for name in names {
+            match CATEGORY_NAMES.iter().position(|c| c.to_bytes() == name.as_bytes()) {
+                Some(i) => self.categories[i] = on,
+                None => {
+                    let known: Vec<_> = CATEGORY_NAMES.iter().map(|c| c.to_string_lossy()).collect();
+                    return Err(ModelError::Invalid(format!(
+                        "unknown log category `{name}`; declared: {}",
+                        known.join(", ")
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The instance name.
+    pub fn name(&self) -> &CStr {
+        &self.name
+    }
+
+    /// Marks the instance dead before it is freed.
+    pub fn kill(&mut self) {
+        self.magic = 0;
+    }
+}
+
+/// Calls the host's variadic logger with the format `"%s"` and `message` as its one
+/// argument (so a `%` in a message is never interpreted).
+pub fn log_to(
+    logger: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    instance: &CStr,
+    status: fmi2Status,
+    category: Category,
+    message: &str,
+) {
+    let Some(logger) = logger else { return };
+    let message = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    // SAFETY: the logger was handed to us by the importer for this purpose; every
+    // pointer passed is a valid NUL-terminated string that outlives the call.
+    unsafe {
+        logger(
+            env,
+            instance.as_ptr(),
+            status,
+            CATEGORY_NAMES[category as usize].as_ptr(),
+            c"%s".as_ptr(),
+            message.as_ptr(),
+        )
+    }
+}
+
+/// The one entry path of every fmi2 function that takes an instance: null and
+/// liveness check, the call-state table, logging of the call, `catch_unwind`, status
+/// combining, and the state transitions on error (→ `Error`) and panic (→ `Fatal`).
+///
+/// # Safety
+/// `c` must be null or a pointer returned by `instantiate::<P>` and not yet freed.
+pub unsafe fn guard<P: Physics>(
+    c: fmi2Component,
+    func: Func,
+    body: impl FnOnce(&mut Instance<P>) -> Outcome,
+) -> fmi2Status {
+    if c.is_null() {
+        return FMI2_ERROR;
+    }
+    // SAFETY: per the contract, a non-null `c` is a live `Instance<P>`.
+    let inst = unsafe { &mut *(c as *mut Instance<P>) };
+    if inst.magic != MAGIC {
+        return FMI2_ERROR;
+    }
+    if inst.state == State::Fatal && func != Func::FreeInstance {
+        inst.log(
+            FMI2_ERROR,
+            Category::Error,
+            &format!("{}: the instance is unusable after a fatal error", func.name()),
+        );
+        return FMI2_ERROR;
+    }
+    if !inst.state.allows(func) {
+        let msg = if func.model_exchange_only() {
+            format!(
+                "{}: not supported: this is a co-simulation FMU (model exchange is not provided)",
+                func.name()
+            )
+        } else {
+            format!(
+                "{}: illegal call sequence: called in state {:?}, allowed in: {}",
+                func.name(),
+                inst.state,
+                describe(func.allowed())
+            )
+        };
+        inst.log(FMI2_ERROR, Category::Error, &msg);
+        inst.state = State::Error;
+        return FMI2_ERROR;
+    }
+    inst.log(FMI2_OK, Category::Calls, func.name());
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    match result {
+        Ok(Ok(status)) => combine(FMI2_OK, status),
+        Ok(Err(ModelError::Discard(m))) => {
+            inst.log(FMI2_DISCARD, Category::Discard, &format!("{}: {m}", func.name()));
+            FMI2_DISCARD
+        }
+        Ok(Err(ModelError::Invalid(m))) => {
+            inst.log(FMI2_ERROR, Category::Error, &format!("{}: {m}", func.name()));
+            inst.state = State::Error;
+            FMI2_ERROR
+        }
+        Err(payload) => {
+            let what = payload
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            inst.state = State::Fatal;
+            inst.log(
+                FMI2_FATAL,
+                Category::Fatal,
+                &format!("{}: internal error (panic): {what}", func.name()),
+            );
+            FMI2_FATAL
+        }
+    }
+}
+
+/// The more severe of two statuses (OK < Warning < Discard < Error < Fatal).
+pub fn combine(a: fmi2Status, b: fmi2Status) -> fmi2Status {
+    let rank = |s: fmi2Status| if s == FMI2_PENDING { 0 } else { s };
+    if rank(b) > rank(a) { b } else { a }
+}
+
+/// A borrowed C string as UTF-8, or an error naming `what`.
+///
+/// # Safety
+/// `p` must be null or a valid NUL-terminated string.
+pub unsafe fn str_arg<'a>(p: *const c_char, what: &str) -> Result<&'a str, ModelError> {
+    if p.is_null() {
+        return Err(ModelError::Invalid(format!("{what} is a null pointer")));
+    }
+    // SAFETY: non-null and NUL-terminated per the contract.
+    unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| ModelError::Invalid(format!("{what} is not UTF-8")))
+}
+
+/// A borrowed C array of `n` elements; null is allowed only for `n = 0`.
+///
+/// # Safety
+/// `p` must be null or point to `n` valid elements.
+pub unsafe fn slice_arg<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], ModelError> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(ModelError::Invalid(format!("{what} is a null pointer (with {n} elements)")));
+    }
+    // SAFETY: non-null, `n` elements per the contract.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// A mutable C array of `n` elements; null is allowed only for `n = 0`.
+///
+/// # Safety
+/// `p` must be null or point to `n` valid, writable elements.
+pub unsafe fn slice_out<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], ModelError> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(ModelError::Invalid(format!("{what} is a null pointer (with {n} elements)")));
+    }
+    // SAFETY: non-null, `n` writable elements per the contract.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A pointer to write one result through.
+///
+/// # Safety
+/// `p` must be null or valid for writes.
+pub unsafe fn out_arg<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, ModelError> {
+    // SAFETY: valid for writes if non-null, per the contract.
+    unsafe { p.as_mut() }.ok_or_else(|| ModelError::Invalid(format!("{what} is a null pointer")))
+}

@@ -1,0 +1,803 @@
+//! The safe model API the FMI layer talks to: parameters, inputs and outputs by value
+//! reference, a co-simulation step that lands exactly on t + h, running output
+//! statistics, and the whole state as a checked byte blob.
+//!
+//! The physics sits behind the [`Physics`] trait; the FMU uses one concrete type,
+//! [`ActivePhysics`]. Until the coupled ANCF + UVLM + piezo harvester is plugged in,
+//! that is the documented stand-in [`stand_in::StandIn`].
+//!
+//! # Time stepping
+//! `do_step(t, h)` takes `n = ceil(h / Δt)` equal sub-steps of `h / n`
+//! (Δt = `solver.time_step`), inputs held over the step, and sets the clock to
+//! `t + h` exactly. `t` must equal the current time within
+//! [`COMMUNICATION_POINT_TOLERANCE`] (relative, at least absolute 1e-9 s near 0).
+//!
+//! # Parameters and presets
+//! The effective configuration is the `preset`'s base with every explicitly set
+//! parameter applied on top, in value-reference order, so the order of the
+//! importer's calls (fmpy sets Reals before Strings) does not matter.
+//!
+//! # State
+//! [`Model::save`] returns parameters, inputs, clock, statistics and the physics'
+//! own blob ([`Physics::save`]) behind a header with magic, format version, payload
+//! length and an FNV-1a checksum ([`state`]); [`Model::restore`] checks it all and
+//! changes nothing unless the whole blob is valid. A restored model continues
+//! bit-identically.
+
+use crate::config::HarvesterConfig;
+use crate::variables::{self, Access, Parameters, ValueReference, Variable};
+
+pub mod stand_in;
+pub mod state;
+
+use state::{Reader, Writer};
+
+/// The physics the FMU exports. Change this one line to plug in the real harvester.
+pub type ActivePhysics = stand_in::StandIn;
+
+/// Relative tolerance on the communication point of `do_step`.
+pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;
+
+/// Why the model cannot do what was asked.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// Invalid input, parameter, call or state blob (FMI: fmi2Error). The message
+    /// names the value and the rule it breaks.
+    Invalid(String),
+    /// The physics cannot go on from here (FMI: fmi2Discard; the model then asks to
+    /// terminate). The message says why.
+    Discard(String),
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::Invalid(m) | ModelError::Discard(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// The inputs, held constant over a communication step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inputs {
+    /// Flow speed U [m/s] (≥ 0).
+    pub flow_speed: f64,
+    /// Load resistance R [Ω] (> 0); unused when `circuit.external`.
+    pub load_resistance: f64,
+    /// Terminal voltage [V] imposed by an external circuit; used when `circuit.external`.
+    pub terminal_voltage: f64,
+}
+
+impl Inputs {
+    /// The start values: `fluid.flow_speed`, `circuit.load_resistance`, 0 V.
+    pub fn from_config(config: &HarvesterConfig) -> Self {
+        Self {
+            flow_speed: config.fluid.flow_speed,
+            load_resistance: config.circuit.load_resistance,
+            terminal_voltage: 0.0,
+        }
+    }
+}
+
+/// What the physics reports about its current state (given the current inputs).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Instant {
+    /// Tip displacement in z [m].
+    pub tip_displacement: f64,
+    /// Tip velocity in z [m/s].
+    pub tip_velocity: f64,
+    /// Voltage across the patch [V] (the terminal voltage when `circuit.external`).
+    pub voltage: f64,
+    /// Current through the load R, or into the external circuit [A].
+    pub current: f64,
+    /// Resultant aerodynamic force in z [N].
+    pub lift: f64,
+    /// Largest absolute axial strain in the piezoelectric layer [-].
+    pub piezo_strain_max: f64,
+}
+
+/// The FMU's outputs: the physics' [`Instant`] plus what the model derives from it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// See [`Instant::tip_displacement`].
+    pub tip_displacement: f64,
+    /// See [`Instant::tip_velocity`].
+    pub tip_velocity: f64,
+    /// See [`Instant::voltage`].
+    pub voltage: f64,
+    /// See [`Instant::current`].
+    pub current: f64,
+    /// voltage × current [W].
+    pub power: f64,
+    /// ∫ power dt since the start [J] (trapezoidal over the internal sub-steps).
+    pub harvested_energy: f64,
+    /// RMS voltage [V], exponentially weighted with time constant `statistics.window`.
+    pub rms_voltage: f64,
+    /// Mean power [W], exponentially weighted with time constant `statistics.window`.
+    pub mean_power: f64,
+    /// 1 / (time between the last two upward crossings of the tip displacement through
+    /// its running mean) [Hz]; 0 until there are two.
+    pub frequency: f64,
+    /// See [`Instant::lift`].
+    pub lift: f64,
+    /// See [`Instant::piezo_strain_max`].
+    pub piezo_strain_max: f64,
+}
+
+/// The coupled physics behind the FMU.
+///
+/// Contract (what the FMI layer and its tests rely on):
+/// - deterministic: the same config, inputs and steps give bit-identical states;
+/// - `save`/`restore` round-trip the whole dynamic state bit-exactly (a restored
+///   object continues exactly as the saved one would), and `restore` rejects bytes
+///   it did not write with [`ModelError::Invalid`], never panics;
+/// - `step` returns [`ModelError::Discard`] when it cannot go on (solver failure,
+///   leaving its validity range), leaving `self` at the state of time `t`;
+/// - `Clone + Send`: instances live on any thread; no global mutable state.
+pub trait Physics: Clone + Send + 'static {
+    /// Builds mesh, lattice and the initial state at t = 0. `config.fluid.flow_speed`
+    /// and `config.circuit.load_resistance` hold the inputs' values at initialization.
+    /// Invalid parameter combinations are [`ModelError::Invalid`].
+    fn new(config: &HarvesterConfig) -> Result<Self, ModelError>;
+    /// One internal step from `t` to `t + dt`, inputs held.
+    fn step(&mut self, inputs: &Inputs, t: f64, dt: f64) -> Result<(), ModelError>;
+    /// The instantaneous outputs of the current state, with the current inputs.
+    fn instant(&self, inputs: &Inputs) -> Instant;
+    /// The whole dynamic state, bit-exact.
+    fn save(&self) -> Vec<u8>;
+    /// Restores a state written by [`Physics::save`] of an object built with the same
+    /// config.
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
+}
+
+/// Where the model is in its life cycle (mirrors the FMI states that matter to it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Instantiated: parameters and inputs may be set.
+    Configuration,
+    /// Initialization mode: parameters and inputs may still be set.
+    Initialization,
+    /// Stepping: only inputs may be set.
+    Simulation,
+}
+
+/// Running statistics over the internal sub-steps (part of the state).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Statistics {
+    energy: f64,
+    last_power: f64,
+    weight: f64,
+    mean_v2: f64,
+    mean_p: f64,
+    mean_x: f64,
+    last_dev: f64,
+    last_crossing: f64,
+    has_crossing: bool,
+    frequency: f64,
+}
+
+impl Statistics {
+    fn update(&mut self, t_end: f64, dt: f64, s: &Instant, window: f64) {
+        let power = s.voltage * s.current;
+        self.energy += 0.5 * (self.last_power + power) * dt;
+        self.last_power = power;
+        let a = (-dt / window).exp();
+        self.weight = a * self.weight + (1.0 - a);
+        self.mean_v2 = a * self.mean_v2 + (1.0 - a) * s.voltage * s.voltage;
+        self.mean_p = a * self.mean_p + (1.0 - a) * power;
+        self.mean_x = a * self.mean_x + (1.0 - a) * s.tip_displacement;
+        let dev = s.tip_displacement - self.mean_x / self.weight;
+        if self.last_dev < 0.0 && dev >= 0.0 {
+            let tc = t_end - dt * dev / (dev - self.last_dev);
+            if self.has_crossing && tc > self.last_crossing {
+                self.frequency = 1.0 / (tc - self.last_crossing);
+            }
+            self.last_crossing = tc;
+            self.has_crossing = true;
+        }
+        self.last_dev = dev;
+    }
+
+    fn write(&self, w: &mut Writer) {
+        for x in [
+            self.energy,
+            self.last_power,
+            self.weight,
+            self.mean_v2,
+            self.mean_p,
+            self.mean_x,
+            self.last_dev,
+            self.last_crossing,
+            self.frequency,
+        ] {
+            w.f64(x);
+        }
+        w.bool(self.has_crossing);
+    }
+
+    fn read(r: &mut Reader<'_>) -> Result<Self, ModelError> {
+        Ok(Self {
+            energy: r.f64()?,
+            last_power: r.f64()?,
+            weight: r.f64()?,
+            mean_v2: r.f64()?,
+            mean_p: r.f64()?,
+            mean_x: r.f64()?,
+            last_dev: r.f64()?,
+            last_crossing: r.f64()?,
+            frequency: r.f64()?,
+            has_crossing: r.bool()?,
+        })
+    }
+}
+
+/// A value of any FMI base type.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    /// fmi2Real.
+    Real(f64),
+    /// fmi2Integer (and enumerations).
+    Integer(i32),
+    /// fmi2Boolean.
+    Boolean(bool),
+    /// fmi2String.
+    String(String),
+}
+
+/// The model: parameters, inputs, clock, statistics and the physics.
+#[derive(Clone, Debug)]
+pub struct Model<P: Physics = ActivePhysics> {
+    params: Parameters,
+    /// Explicitly set parameters, sorted by value reference (the `preset` excluded).
+    overrides: Vec<(ValueReference, Value)>,
+    inputs: Inputs,
+    /// The inputs when the physics was built (part of its configuration).
+    init_inputs: Inputs,
+    phase: Phase,
+    start_time: f64,
+    stop_time: Option<f64>,
+    time: f64,
+    last_successful_time: f64,
+    terminated: bool,
+    stats: Statistics,
+    physics: Option<P>,
+}
+
+impl<P: Physics> Default for Model<P> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<P: Physics> Model<P> {
+    /// A model with all start values, in [`Phase::Configuration`].
+    pub fn new() -> Self {
+        let params = Parameters::default();
+        let inputs = Inputs::from_config(&params.config);
+        Self {
+            params,
+            overrides: Vec::new(),
+            inputs,
+            init_inputs: inputs,
+            phase: Phase::Configuration,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            terminated: false,
+            stats: Statistics::default(),
+            physics: None,
+        }
+    }
+
+    /// Back to the start values (fmi2Reset).
+    pub fn reset(&mut self) {
+        *self = Self::new();
+    }
+
+    /// The life-cycle phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The current time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The end of the last internal sub-step that succeeded [s].
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    /// True once the physics asked to stop (after a discard).
+    pub fn terminated(&self) -> bool {
+        self.terminated
+    }
+
+    /// The effective parameters.
+    pub fn parameters(&self) -> &Parameters {
+        &self.params
+    }
+
+    /// The current inputs.
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// fmi2SetupExperiment: start time and optional stop time.
+    pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), ModelError> {
+        if self.phase != Phase::Configuration {
+            return Err(ModelError::Invalid("the experiment is set up before initialization".into()));
+        }
+        if !start_time.is_finite() {
+            return Err(ModelError::Invalid(format!("start time {start_time} is not finite")));
+        }
+        if let Some(stop) = stop_time {
+            if stop.is_nan() || stop < start_time {
+                return Err(ModelError::Invalid(format!(
+                    "stop time {stop} is before the start time {start_time}"
+                )));
+            }
+        }
+        self.start_time = start_time;
+        self.stop_time = stop_time;
+        self.time = start_time;
+        self.last_successful_time = start_time;
+        Ok(())
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization(&mut self) -> Result<(), ModelError> {
+        if self.phase != Phase::Configuration {
+            return Err(ModelError::Invalid("already initialized".into()));
+        }
+        self.phase = Phase::Initialization;
+        self.time = self.start_time;
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: builds the physics from the final parameters.
+    pub fn exit_initialization(&mut self) -> Result<(), ModelError> {
+        if self.phase != Phase::Initialization {
+            return Err(ModelError::Invalid("not in initialization mode".into()));
+        }
+        self.ensure_physics()?;
+        self.phase = Phase::Simulation;
+        Ok(())
+    }
+
+    fn physics_config(&self, inputs: &Inputs) -> HarvesterConfig {
+        let mut c = self.params.config.clone();
+        c.fluid.flow_speed = inputs.flow_speed;
+        c.circuit.load_resistance = inputs.load_resistance;
+        c
+    }
+
+    fn ensure_physics(&mut self) -> Result<&mut P, ModelError> {
+        if self.physics.is_none() {
+            validate_config(&self.params.config)?;
+            let p = P::new(&self.physics_config(&self.inputs))?;
+            self.init_inputs = self.inputs;
+            self.stats = Statistics::default();
+            let s = p.instant(&self.inputs);
+            self.stats.last_power = s.voltage * s.current;
+            self.stats.last_dev = 0.0;
+            self.physics = Some(p);
+        }
+        Ok(self.physics.as_mut().expect("just built"))
+    }
+
+    fn variable(vr: ValueReference) -> Result<&'static Variable, ModelError> {
+        variables::by_vr(vr).ok_or_else(|| ModelError::Invalid(format!("unknown value reference {vr}")))
+    }
+
+    fn type_error(v: &Variable, wanted: &str) -> ModelError {
+        ModelError::Invalid(format!("`{}` (vr {}) is not {wanted} but {:?}", v.name, v.vr, v.base_type()))
+    }
+
+    fn check_settable(&self, v: &Variable) -> Result<(), ModelError> {
+        match v.access {
+            Access::Output(_) => {
+                Err(ModelError::Invalid(format!("`{}` is an output: it cannot be set", v.name)))
+            }
+            Access::Input(..) => Ok(()),
+            _ if self.phase == Phase::Simulation => Err(ModelError::Invalid(format!(
+                "`{}` is a fixed parameter: it can be set only before or during initialization",
+                v.name
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    fn check_range(v: &Variable, x: f64) -> Result<(), ModelError> {
+        let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        if !x.is_finite() {
+            return Err(ModelError::Invalid(format!("`{}` = {x}: not a finite number", v.name)));
+        }
+        if let Some(min) = v.min.filter(|m| x < *m) {
+            return Err(ModelError::Invalid(format!(
+                "`{}` = {x}{unit} is below its minimum {min}{unit}",
+                v.name
+            )));
+        }
+        if let Some(max) = v.max.filter(|m| x > *m) {
+            return Err(ModelError::Invalid(format!(
+                "`{}` = {x}{unit} is above its maximum {max}{unit}",
+                v.name
+            )));
+        }
+        Ok(())
+    }
+
+    /// Records an explicitly set parameter and rebuilds the effective parameters.
+    fn set_parameter(&mut self, vr: ValueReference, value: Value) -> Result<(), ModelError> {
+        match self.overrides.binary_search_by_key(&vr, |(k, _)| *k) {
+            Ok(i) => self.overrides[i].1 = value,
+            Err(i) => self.overrides.insert(i, (vr, value)),
+        }
+        self.rebuild_parameters()
+    }
+
+    fn rebuild_parameters(&mut self) -> Result<(), ModelError> {
+        let mut p = Parameters::from_preset(&self.params.preset).ok_or_else(|| {
+            ModelError::Invalid(format!(
+                "unknown preset `{}`; known: {}",
+                self.params.preset,
+                crate::presets::names()
+            ))
+        })?;
+        for (vr, value) in &self.overrides {
+            let v = Self::variable(*vr)?;
+            match (&v.access, value) {
+                (Access::Real(_, set), Value::Real(x)) => set(&mut p, *x),
+                (Access::Integer(_, set), Value::Integer(x))
+                | (Access::Enum(_, _, set), Value::Integer(x)) => set(&mut p, *x),
+                (Access::Boolean(_, set), Value::Boolean(x)) => set(&mut p, *x),
+                _ => return Err(ModelError::Invalid(format!("override of `{}` has the wrong type", v.name))),
+            }
+        }
+        self.params = p;
+        self.physics = None; // rebuilt from the new parameters when next needed
+        Ok(())
+    }
+
+    /// The current outputs (builds the physics first if needed, in initialization).
+    pub fn outputs(&mut self) -> Result<Outputs, ModelError> {
+        let inputs = self.inputs;
+        let s = self.ensure_physics()?.instant(&inputs);
+        let st = &self.stats;
+        let w = if st.weight > 0.0 { st.weight } else { 1.0 };
+        Ok(Outputs {
+            tip_displacement: s.tip_displacement,
+            tip_velocity: s.tip_velocity,
+            voltage: s.voltage,
+            current: s.current,
+            power: s.voltage * s.current,
+            harvested_energy: st.energy,
+            rms_voltage: (st.mean_v2 / w).max(0.0).sqrt(),
+            mean_power: st.mean_p / w,
+            frequency: st.frequency,
+            lift: s.lift,
+            piezo_strain_max: s.piezo_strain_max,
+        })
+    }
+
+    /// fmi2GetReal for one value reference.
+    pub fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
+        let v = Self::variable(vr)?;
+        match v.access {
+            Access::Real(get, _) => Ok(get(&self.params)),
+            Access::Input(get, _) => Ok(get(&self.inputs)),
+            Access::Output(get) => Ok(get(&self.outputs()?)),
+            _ => Err(Self::type_error(v, "a Real")),
+        }
+    }
+
+    /// fmi2SetReal for one value reference (range-checked: NaN, ±∞ and values outside
+    /// [min, max] — e.g. a negative resistance — are [`ModelError::Invalid`]).
+    pub fn set_real(&mut self, vr: ValueReference, x: f64) -> Result<(), ModelError> {
+        let v = Self::variable(vr)?;
+        if !matches!(v.access, Access::Real(..) | Access::Input(..) | Access::Output(..)) {
+            return Err(Self::type_error(v, "a Real"));
+        }
+        self.check_settable(v)?;
+        Self::check_range(v, x)?;
+        match v.access {
+            Access::Input(_, set) => {
+                set(&mut self.inputs, x);
+                Ok(())
+            }
+            _ => self.set_parameter(vr, Value::Real(x)),
+        }
+    }
+
+    /// fmi2GetInteger (counts and enumerations).
+    pub fn get_integer(&mut self, vr: ValueReference) -> Result<i32, ModelError> {
+        let v = Self::variable(vr)?;
+        match v.access {
+            Access::Integer(get, _) | Access::Enum(_, get, _) => Ok(get(&self.params)),
+            _ => Err(Self::type_error(v, "an Integer")),
+        }
+    }
+
+    /// fmi2SetInteger (range-checked; enumerations accept their item values only).
+    pub fn set_integer(&mut self, vr: ValueReference, x: i32) -> Result<(), ModelError> {
+        let v = Self::variable(vr)?;
+        match v.access {
+            Access::Integer(..) => Self::check_range(v, f64::from(x))?,
+            Access::Enum(t, ..) => {
+                if x < 1 || x as usize > t.items.len() {
+                    let items: Vec<String> =
+                        t.items.iter().enumerate().map(|(i, (n, _))| format!("{}={n}", i + 1)).collect();
+                    return Err(ModelError::Invalid(format!(
+                        "`{}` = {x} is not a {} ({})",
+                        v.name,
+                        t.name,
+                        items.join(", ")
+                    )));
+                }
+            }
+            _ => return Err(Self::type_error(v, "an Integer")),
+        }
+        self.check_settable(v)?;
+        self.set_parameter(vr, Value::Integer(x))
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vr: ValueReference) -> Result<bool, ModelError> {
+        let v = Self::variable(vr)?;
+        match v.access {
+            Access::Boolean(get, _) => Ok(get(&self.params)),
+            _ => Err(Self::type_error(v, "a Boolean")),
+        }
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vr: ValueReference, x: bool) -> Result<(), ModelError> {
+        let v = Self::variable(vr)?;
+        if !matches!(v.access, Access::Boolean(..)) {
+            return Err(Self::type_error(v, "a Boolean"));
+        }
+        self.check_settable(v)?;
+        self.set_parameter(vr, Value::Boolean(x))
+    }
+
+    /// fmi2GetString.
+    pub fn get_string(&mut self, vr: ValueReference) -> Result<String, ModelError> {
+        let v = Self::variable(vr)?;
+        match v.access {
+            Access::Preset => Ok(self.params.preset.clone()),
+            _ => Err(Self::type_error(v, "a String")),
+        }
+    }
+
+    /// fmi2SetString (`preset` only; unknown presets are rejected).
+    pub fn set_string(&mut self, vr: ValueReference, x: &str) -> Result<(), ModelError> {
+        let v = Self::variable(vr)?;
+        if !matches!(v.access, Access::Preset) {
+            return Err(Self::type_error(v, "a String"));
+        }
+        self.check_settable(v)?;
+        if crate::presets::preset(x).is_none() {
+            return Err(ModelError::Invalid(format!(
+                "unknown preset `{x}`; known: {}",
+                crate::presets::names()
+            )));
+        }
+        let old = std::mem::replace(&mut self.params.preset, x.to_owned());
+        self.rebuild_parameters().inspect_err(|_| self.params.preset = old)
+    }
+
+    /// One communication step from `t` to `t + h` (see the module docs).
+    ///
+    /// On [`ModelError::Discard`] the clock stays at the last successful sub-step
+    /// ([`Model::last_successful_time`]) and the model asks to terminate.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+        if self.phase != Phase::Simulation {
+            return Err(ModelError::Invalid("do_step before initialization is complete".into()));
+        }
+        if self.terminated {
+            return Err(ModelError::Invalid(format!(
+                "the model asked to terminate at t = {} s; reset it or restore a saved state",
+                self.time
+            )));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::Invalid(format!(
+                "communication step size h = {h}: must be finite and > 0"
+            )));
+        }
+        if !t.is_finite() || (t - self.time).abs() > COMMUNICATION_POINT_TOLERANCE * self.time.abs().max(1.0)
+        {
+            return Err(ModelError::Invalid(format!(
+                "communication point t = {t} s does not match the model time {} s",
+                self.time
+            )));
+        }
+        let t_end = t + h;
+        if let Some(stop) = self.stop_time {
+            if t_end > stop + COMMUNICATION_POINT_TOLERANCE * stop.abs().max(1.0) {
+                return Err(ModelError::Invalid(format!(
+                    "step to t = {t_end} s goes past the stop time {stop} s"
+                )));
+            }
+        }
+        let dt_max = self.params.config.solver.time_step;
+        let n = ((h / dt_max) - 1e-9).ceil().max(1.0);
+        if n > 1e12 {
+            return Err(ModelError::Invalid(format!("h = {h} s needs {n:e} internal steps of {dt_max} s")));
+        }
+        let n = n as u64;
+        let dt = h / n as f64;
+        let inputs = self.inputs;
+        let window = self.params.statistics_window;
+        let physics = self.physics.as_mut().expect("built at initialization");
+        for k in 0..n {
+            let tk = t + k as f64 * dt;
+            let end = if k + 1 == n { t_end } else { t + (k + 1) as f64 * dt };
+            let fail = |m: String| {
+                ModelError::Discard(format!("at t = {tk} s (step of {dt} s within doStep({t}, {h})): {m}"))
+            };
+            let result = match physics.step(&inputs, tk, dt) {
+                Ok(()) => {
+                    let s = physics.instant(&inputs);
+                    let values = [
+                        s.tip_displacement,
+                        s.tip_velocity,
+                        s.voltage,
+                        s.current,
+                        s.lift,
+                        s.piezo_strain_max,
+                    ];
+                    if values.iter().all(|x| x.is_finite()) {
+                        self.stats.update(end, dt, &s, window);
+                        Ok(())
+                    } else {
+                        Err(fail(format!("the physics produced non-finite outputs {s:?}")))
+                    }
+                }
+                Err(ModelError::Discard(m)) => Err(fail(m)),
+                Err(e) => Err(e),
+            };
+            if let Err(e) = result {
+                self.time = tk;
+                self.last_successful_time = tk;
+                if matches!(e, ModelError::Discard(_)) {
+                    self.terminated = true;
+                }
+                return Err(e);
+            }
+        }
+        self.time = t_end;
+        self.last_successful_time = t_end;
+        Ok(())
+    }
+
+    /// The whole state as a checked blob (see [`state`]).
+    pub fn save(&self) -> Vec<u8> {
+        let mut w = Writer::new();
+        w.str(&variables::guid());
+        w.u8(match self.phase {
+            Phase::Configuration => 0,
+            Phase::Initialization => 1,
+            Phase::Simulation => 2,
+        });
+        w.str(&self.params.preset);
+        w.u64(self.overrides.len() as u64);
+        for (vr, value) in &self.overrides {
+            w.u32(*vr);
+            match value {
+                Value::Real(x) => w.u8(0).f64(*x),
+                Value::Integer(x) => w.u8(1).i64(i64::from(*x)),
+                Value::Boolean(x) => w.u8(2).bool(*x),
+                Value::String(s) => w.u8(3).str(s),
+            };
+        }
+        for i in [&self.inputs, &self.init_inputs] {
+            w.f64(i.flow_speed).f64(i.load_resistance).f64(i.terminal_voltage);
+        }
+        w.f64(self.start_time).bool(self.stop_time.is_some()).f64(self.stop_time.unwrap_or(0.0));
+        w.f64(self.time).f64(self.last_successful_time).bool(self.terminated);
+        self.stats.write(&mut w);
+        match &self.physics {
+            Some(p) => w.bool(true).bytes(&p.save()),
+            None => w.bool(false),
+        };
+        state::seal(&w.buf)
+    }
+
+    /// Checks a blob's header (format version, length, checksum) without restoring it.
+    pub fn check_blob(blob: &[u8]) -> Result<(), ModelError> {
+        state::unseal(blob).map(|_| ())
+    }
+
+    /// Restores a blob written by [`Model::save`]; on any error nothing changes.
+    pub fn restore(&mut self, blob: &[u8]) -> Result<(), ModelError> {
+        let payload = state::unseal(blob)?;
+        let mut r = Reader::new(payload);
+        let guid = r.str()?;
+        if guid != variables::guid() {
+            return Err(ModelError::Invalid(format!(
+                "FMU state from another model version (GUID {guid}, this is {})",
+                variables::guid()
+            )));
+        }
+        let mut m = Self::new();
+        m.phase = match r.u8()? {
+            0 => Phase::Configuration,
+            1 => Phase::Initialization,
+            2 => Phase::Simulation,
+            b => return Err(ModelError::Invalid(format!("corrupted FMU state: phase {b}"))),
+        };
+        m.params.preset = r.str()?.to_owned();
+        let n = r.u64()?;
+        for _ in 0..n {
+            let vr = r.u32()?;
+            let value =
+                match r.u8()? {
+                    0 => Value::Real(r.f64()?),
+                    1 => Value::Integer(i32::try_from(r.i64()?).map_err(|_| {
+                        ModelError::Invalid("corrupted FMU state: integer out of range".into())
+                    })?),
+                    2 => Value::Boolean(r.bool()?),
+                    3 => Value::String(r.str()?.to_owned()),
+                    b => return Err(ModelError::Invalid(format!("corrupted FMU state: value tag {b}"))),
+                };
+            m.overrides.push((vr, value));
+        }
+        m.rebuild_parameters()?;
+        let read_inputs = |r: &mut Reader<'_>| -> Result<Inputs, ModelError> {
+            Ok(Inputs { flow_speed: r.f64()?, load_resistance: r.f64()?, terminal_voltage: r.f64()? })
+        };
+        m.inputs = read_inputs(&mut r)?;
+        m.init_inputs = read_inputs(&mut r)?;
+        m.start_time = r.f64()?;
+        let has_stop = r.bool()?;
+        let stop = r.f64()?;
+        m.stop_time = has_stop.then_some(stop);
+        m.time = r.f64()?;
+        m.last_successful_time = r.f64()?;
+        m.terminated = r.bool()?;
+        m.stats = Statistics::read(&mut r)?;
+        if r.bool()? {
+            let bytes = r.bytes()?;
+            let config = m.physics_config(&m.init_inputs);
+            // Reuse the existing physics when it was built from the same configuration.
+            let reusable =
+                self.physics.is_some() && self.params == m.params && self.init_inputs == m.init_inputs;
+            let mut p = match (reusable, &self.physics) {
+                (true, Some(p)) => p.clone(),
+                _ => {
+                    validate_config(&config)?;
+                    P::new(&config)?
+                }
+            };
+            p.restore(bytes)?;
+            m.physics = Some(p);
+        }
+        r.finish()?;
+        *self = m;
+        Ok(())
+    }
+}
+
+/// Cross-checks of the parameters that single min/max bounds cannot express.
+pub fn validate_config(c: &HarvesterConfig) -> Result<(), ModelError> {
+    let bad = |m: String| Err(ModelError::Invalid(m));
+    if c.patch.offset + c.patch.length > c.beam.length * (1.0 + 1e-12) {
+        return bad(format!(
+            "the patch (patch.offset {} m + patch.length {} m) does not fit on the beam (beam.length {} m)",
+            c.patch.offset, c.patch.length, c.beam.length
+        ));
+    }
+    if c.patch.width > c.beam.width * (1.0 + 1e-12) {
+        return bad(format!("patch.width {} m is wider than beam.width {} m", c.patch.width, c.beam.width));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;

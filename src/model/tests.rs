@@ -1,0 +1,177 @@
+//! Model-level tests: written against the [`Physics`] contract, not the stand-in's
+//! numbers, so they hold for the real harvester too.
+
+use super::*;
+use crate::variables::vr;
+
+type M = Model<ActivePhysics>;
+
+fn initialized() -> M {
+    let mut m = M::new();
+    m.set_string(vr("preset"), "coarse").unwrap();
+    m.enter_initialization().unwrap();
+    m.exit_initialization().unwrap();
+    m
+}
+
+fn run(m: &mut M, steps: usize, h: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for _ in 0..steps {
+        let t = m.time();
+        m.do_step(t, h).unwrap();
+        out.push(m.get_real(vr("tip_displacement")).unwrap());
+        out.push(m.get_real(vr("voltage")).unwrap());
+    }
+    out
+}
+
+#[test]
+fn do_step_lands_exactly_on_t_plus_h() {
+    let mut m = initialized();
+    let mut t = 0.0;
+    for h in [1e-3, 3.7e-4, 0.0123, 1e-5, 0.1 / 3.0] {
+        m.do_step(t, h).unwrap();
+        t += h;
+        assert_eq!(m.time(), t, "the clock must be exactly t + h");
+    }
+}
+
+#[test]
+fn communication_point_is_checked_with_a_tolerance() {
+    let mut m = initialized();
+    m.do_step(0.0, 0.01).unwrap();
+    m.do_step(0.01 + 1e-13, 0.01).unwrap();
+    let e = m.do_step(0.5, 0.01).unwrap_err();
+    assert!(matches!(e, ModelError::Invalid(ref s) if s.contains("communication point")), "{e}");
+    for h in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(m.do_step(m.time(), h), Err(ModelError::Invalid(_))), "h = {h}");
+    }
+}
+
+#[test]
+fn invalid_inputs_and_parameters_are_rejected() {
+    let mut m = initialized();
+    for (name, x) in
+        [("load_resistance", -5.0), ("load_resistance", 0.0), ("flow_speed", f64::NAN), ("flow_speed", -1.0)]
+    {
+        let e = m.set_real(vr(name), x).unwrap_err();
+        assert!(e.to_string().contains(name), "{e}");
+    }
+    assert!(m.set_real(vr("beam.length"), 0.2).is_err(), "fixed parameter set after initialization");
+    assert!(m.set_real(vr("voltage"), 1.0).is_err(), "output set");
+    assert!(m.set_real(9999, 1.0).is_err(), "unknown vr");
+    assert!(m.set_integer(vr("flow_speed"), 1).is_err(), "wrong type");
+    let mut fresh = M::new();
+    assert!(fresh.set_integer(vr("beam.root"), 4).is_err(), "enumeration out of range");
+    assert!(fresh.set_string(vr("preset"), "nope").is_err());
+    fresh.set_real(vr("patch.length"), 0.2).unwrap();
+    fresh.enter_initialization().unwrap();
+    assert!(fresh.exit_initialization().is_err(), "patch longer than the beam");
+}
+
+#[test]
+fn parameters_apply_on_top_of_the_preset_in_any_order() {
+    let mut a = M::new();
+    a.set_real(vr("beam.length"), 0.2).unwrap();
+    a.set_string(vr("preset"), "free_vibration").unwrap();
+    let mut b = M::new();
+    b.set_string(vr("preset"), "free_vibration").unwrap();
+    b.set_real(vr("beam.length"), 0.2).unwrap();
+    assert_eq!(a.parameters(), b.parameters());
+    assert_eq!(a.get_real(vr("beam.length")).unwrap(), 0.2);
+    assert_eq!(a.get_real(vr("initial.tip_deflection")).unwrap(), 0.04);
+}
+
+#[test]
+fn outputs_are_finite_and_respond_to_inputs() {
+    let mut m = initialized();
+    let base = run(&mut m.clone(), 200, 5e-3);
+    assert!(base.iter().all(|x| x.is_finite()));
+    let mut slow = m.clone();
+    slow.set_real(vr("flow_speed"), 2.0).unwrap();
+    assert_ne!(base, run(&mut slow, 200, 5e-3), "flow_speed has no effect");
+    let mut r = m.clone();
+    r.set_real(vr("load_resistance"), 1e4).unwrap();
+    assert_ne!(base, run(&mut r, 200, 5e-3), "load_resistance has no effect");
+}
+
+#[test]
+fn save_restore_continues_bit_identically() {
+    let mut m = initialized();
+    run(&mut m, 50, 4e-3);
+    let blob = m.save();
+    let expected = run(&mut m.clone(), 50, 4e-3);
+    let mut other = M::new();
+    other.restore(&blob).unwrap();
+    let got = run(&mut other, 50, 4e-3);
+    assert_eq!(
+        expected.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
+        got.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+    );
+    assert_eq!(other.save().len(), blob.len());
+}
+
+#[test]
+fn corrupted_blobs_are_errors_and_change_nothing() {
+    let mut m = initialized();
+    run(&mut m, 10, 1e-3);
+    let blob = m.save();
+    let before = m.save();
+    for i in (0..blob.len()).step_by(7) {
+        let mut bad = blob.clone();
+        bad[i] ^= 1;
+        assert!(m.restore(&bad).is_err(), "byte {i}");
+        assert!(m.restore(&blob[..i]).is_err(), "truncated to {i}");
+    }
+    assert_eq!(m.save(), before);
+}
+
+#[test]
+fn reset_restores_start_values() {
+    let mut m = initialized();
+    m.set_real(vr("flow_speed"), 3.0).unwrap();
+    run(&mut m, 5, 1e-3);
+    m.reset();
+    let fresh = M::new();
+    assert_eq!(m.save(), fresh.save());
+}
+
+/// A physics double that discards after 0.05 s, to test the model's discard path.
+#[derive(Clone, Debug)]
+struct Fails(f64);
+
+impl Physics for Fails {
+    fn new(_: &HarvesterConfig) -> Result<Self, ModelError> {
+        Ok(Fails(0.0))
+    }
+    fn step(&mut self, _: &Inputs, t: f64, dt: f64) -> Result<(), ModelError> {
+        if t + dt > 0.05 + 1e-12 {
+            return Err(ModelError::Discard("solver did not converge".into()));
+        }
+        self.0 += dt;
+        Ok(())
+    }
+    fn instant(&self, _: &Inputs) -> Instant {
+        Instant { tip_displacement: self.0, ..Default::default() }
+    }
+    fn save(&self) -> Vec<u8> {
+        self.0.to_le_bytes().to_vec()
+    }
+    fn restore(&mut self, b: &[u8]) -> Result<(), ModelError> {
+        self.0 = f64::from_le_bytes(b.try_into().map_err(|_| ModelError::Invalid("bad".into()))?);
+        Ok(())
+    }
+}
+
+#[test]
+fn discard_stops_at_the_last_successful_time() {
+    let mut m = Model::<Fails>::new();
+    m.enter_initialization().unwrap();
+    m.exit_initialization().unwrap();
+    m.do_step(0.0, 0.04).unwrap();
+    let e = m.do_step(0.04, 0.04).unwrap_err();
+    assert!(matches!(e, ModelError::Discard(ref s) if s.contains("did not converge")), "{e}");
+    assert!(m.terminated());
+    assert!((m.last_successful_time() - 0.05).abs() < 1e-9, "{}", m.last_successful_time());
+    assert!(m.do_step(m.time(), 0.01).is_err());
+}

@@ -1,0 +1,54 @@
+//! Named starting configurations: the FMU's `preset` parameter and
+//! `cargo xtask run --preset`.
+//!
+//! A preset replaces the whole [`HarvesterConfig`] base; parameters set explicitly by
+//! the importer are applied on top of it, whatever the order of the calls (see
+//! [`crate::model`]).
+
+use crate::config::HarvesterConfig;
+
+/// The presets, with a one-line description each; the first is the default.
+pub const PRESETS: &[(&str, &str)] = &[
+    ("paper", "the paper's harvester, Tables 2-3, flutter run started by the §3.2 force"),
+    ("free_vibration", "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection, no starting force"),
+    ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
+];
+
+/// The configuration of the preset `name`, or `None` for an unknown name.
+pub fn preset(name: &str) -> Option<HarvesterConfig> {
+    let mut c = HarvesterConfig::paper_default();
+    match name {
+        "paper" => {}
+        "free_vibration" => {
+            c.initial.tip_deflection = 0.04;
+            c.excitation.force = 0.0;
+        }
+        "coarse" => {
+            c.beam.elements = 6;
+            c.aero.panels_chordwise = 12;
+            c.aero.panels_spanwise = 4;
+            c.solver.time_step = 2.0e-4;
+        }
+        _ => return None,
+    }
+    Some(c)
+}
+
+/// The names of all presets, comma-separated (for messages).
+pub fn names() -> String {
+    PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_preset_exists_and_the_first_is_the_paper() {
+        for (name, _) in PRESETS {
+            assert!(preset(name).is_some(), "preset {name} listed but not defined");
+        }
+        assert_eq!(preset(PRESETS[0].0).unwrap(), HarvesterConfig::paper_default());
+        assert!(preset("nope").is_none());
+    }
+}
