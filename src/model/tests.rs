@@ -84,7 +84,7 @@ fn parameters_apply_on_top_of_the_preset_in_any_order() {
 
 #[test]
 fn outputs_are_finite_and_respond_to_inputs() {
-    let mut m = initialized();
+    let m = initialized();
     let base = run(&mut m.clone(), 200, 5e-3);
     assert!(base.iter().all(|x| x.is_finite()));
     let mut slow = m.clone();
