@@ -1,0 +1,121 @@
+//! The built .fmu through the `fmi` crate's importer: model description, a run with
+//! changing inputs, state save/restore/serialize, illegal calls. The checks hold for
+//! any physics that honours the `Physics` contract (finite, deterministic, responsive).
+
+mod common;
+
+use std::io::Write;
+
+use common::*;
+use flutter_harvester::variables::{self, vr};
+use fmi::fmi2::instance::{CoSimulation, Common};
+use fmi::traits::{FmiImport, FmiStatus};
+
+#[test]
+fn the_fmu_carries_the_current_model_description() {
+    let import = import();
+    let xml = std::fs::read_to_string(import.archive_path().join("modelDescription.xml")).unwrap();
+    assert!(
+        xml == variables::model_description_xml(),
+        "the FMU's modelDescription.xml differs from the variables table: rebuild with `cargo xtask fmu`"
+    );
+    let md = import.model_description();
+    assert_eq!(md.guid, variables::guid());
+    assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, "flutter_harvester");
+    for f in [
+        "binaries/linux64/flutter_harvester.so",
+        "documentation/index.html",
+        "documentation/reference_results.csv",
+    ] {
+        assert!(import.archive_path().join(f).exists(), "{f} missing from the FMU");
+    }
+}
+
+#[test]
+fn inputs_changing_mid_run_move_the_outputs() {
+    let import = import();
+    let mut c = initialized(&import, "ramp", 8.0);
+    let ramp = run(&mut c, 0, RAMP_STEPS, ramp_inputs);
+    assert!(ramp.iter().flatten().all(|x| x.is_finite()), "non-finite outputs");
+    let mut d = initialized(&import, "constant", 8.0);
+    let constant = run(&mut d, 0, RAMP_STEPS, |_| (8.0, 1e6));
+    assert_eq!(ramp[0], constant[0], "same inputs at the first step");
+    assert_ne!(ramp[400], constant[400], "the flow-speed ramp changes nothing");
+    let v = RECORDED.iter().position(|n| *n == "current").unwrap();
+    let before: f64 = ramp[450..500].iter().map(|r| r[v].abs()).sum();
+    let after: f64 = ramp[500..550].iter().map(|r| r[v].abs()).sum();
+    assert_ne!(before, after, "the resistance step changes nothing");
+    // Determinism: the same run again is bit-identical.
+    let mut e = initialized(&import, "again", 8.0);
+    assert_eq!(bits(&run(&mut e, 0, RAMP_STEPS, ramp_inputs)), bits(&ramp));
+    // Written for the pytest bench, which checks fmpy gets the identical numbers.
+    let out = fmu_path().with_file_name("ramp_rust.csv");
+    let mut f = std::fs::File::create(&out).unwrap();
+    writeln!(f, "{}", RECORDED.join(",")).unwrap();
+    for r in &ramp {
+        writeln!(f, "{}", r.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",")).unwrap();
+    }
+}
+
+#[test]
+fn state_save_restore_and_serialization_continue_bit_identically() {
+    let import = import();
+    let mut c = initialized(&import, "state", 15.0);
+    run(&mut c, 0, 300, ramp_inputs);
+    let state = c.get_fmu_state().unwrap();
+    let expected = run(&mut c, 300, 200, ramp_inputs);
+    c.set_fmu_state(&state).ok().expect("fmi2SetFMUstate");
+    assert_eq!(bits(&run(&mut c, 300, 200, ramp_inputs)), bits(&expected), "after fmi2SetFMUstate");
+    let bytes = c.serialize_fmu_state(&state).unwrap();
+    let mut other = import.instantiate_cs("other", false, false).unwrap();
+    let restored = other.deserialize_fmu_state(&bytes).unwrap();
+    other.set_fmu_state(&restored).ok().expect("fmi2SetFMUstate");
+    assert_eq!(bits(&run(&mut other, 300, 200, ramp_inputs)), bits(&expected), "after deserialization");
+    let mut corrupt = bytes.clone();
+    let mid = corrupt.len() / 2;
+    corrupt[mid] ^= 0x01;
+    let mut third = import.instantiate_cs("third", false, false).unwrap();
+    assert!(third.deserialize_fmu_state(&corrupt).is_err(), "a corrupted blob must be an error");
+    assert!(third.deserialize_fmu_state(&bytes[..10]).is_err(), "a truncated blob must be an error");
+}
+
+#[test]
+fn reset_restores_the_start_values() {
+    let import = import();
+    let mut c = initialized(&import, "reset", 15.0);
+    let first = run(&mut c, 0, 100, |_| (15.0, 1e6));
+    c.reset().unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.set_string(&[vr("preset")], &[std::ffi::CString::new("coarse").unwrap()]).unwrap();
+    c.set_real(&[vr("flow_speed")], &[15.0]).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    assert_eq!(bits(&run(&mut c, 0, 100, |_| (15.0, 1e6))), bits(&first));
+}
+
+#[test]
+fn illegal_calls_are_errors_not_crashes() {
+    let import = import();
+    let mut c = import.instantiate_cs("illegal", false, false).unwrap();
+    assert!(c.do_step(0.0, 1e-3, true).is_err(), "doStep before initialization");
+    c.reset().unwrap();
+    let mut v = [0.0];
+    assert!(c.get_real(&[vr("voltage")], &mut v).is_err(), "getReal in Instantiated");
+    c.reset().unwrap();
+    assert!(c.set_real(&[vr("load_resistance")], &[-1.0]).is_err(), "negative resistance");
+    c.reset().unwrap();
+    assert!(c.set_real(&[vr("flow_speed")], &[f64::NAN]).is_err(), "NaN flow speed");
+    c.reset().unwrap();
+    assert!(c.set_real(&[4242], &[1.0]).is_err(), "unknown value reference");
+    c.reset().unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    assert!(c.set_real(&[vr("beam.length")], &[0.2]).is_err(), "fixed parameter after initialization");
+    c.reset().unwrap();
+    c.setup_experiment(None, 0.0, None).unwrap();
+    c.enter_initialization_mode().unwrap();
+    c.exit_initialization_mode().unwrap();
+    assert!(c.do_step(1.0, 1e-3, true).is_err(), "wrong communication point");
+    assert!(c.cancel_step().is_err(), "cancelStep");
+}
