@@ -21,6 +21,8 @@
 
 pub mod aero;
 pub mod beam;
+// config.rs writes units as `[m]`, which rustdoc reads as intra-doc links.
+#[allow(rustdoc::broken_intra_doc_links)]
 pub mod config;
 pub mod fmi2;
 pub mod model;

@@ -62,11 +62,11 @@ impl std::error::Error for ModelError {}
 /// The inputs, held constant over a communication step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
-    /// Flow speed U [m/s] (≥ 0).
+    /// Flow speed U \[m/s\] (≥ 0).
     pub flow_speed: f64,
-    /// Load resistance R [Ω] (> 0); unused when `circuit.external`.
+    /// Load resistance R \[Ω\] (> 0); unused when `circuit.external`.
     pub load_resistance: f64,
-    /// Terminal voltage [V] imposed by an external circuit; used when `circuit.external`.
+    /// Terminal voltage \[V\] imposed by an external circuit; used when `circuit.external`.
     pub terminal_voltage: f64,
 }
 
@@ -84,17 +84,17 @@ impl Inputs {
 /// What the physics reports about its current state (given the current inputs).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Instant {
-    /// Tip displacement in z [m].
+    /// Tip displacement in z \[m\].
     pub tip_displacement: f64,
-    /// Tip velocity in z [m/s].
+    /// Tip velocity in z \[m/s\].
     pub tip_velocity: f64,
-    /// Voltage across the patch [V] (the terminal voltage when `circuit.external`).
+    /// Voltage across the patch \[V\] (the terminal voltage when `circuit.external`).
     pub voltage: f64,
-    /// Current through the load R, or into the external circuit [A].
+    /// Current through the load R, or into the external circuit \[A\].
     pub current: f64,
-    /// Resultant aerodynamic force in z [N].
+    /// Resultant aerodynamic force in z \[N\].
     pub lift: f64,
-    /// Largest absolute axial strain in the piezoelectric layer [-].
+    /// Largest absolute axial strain in the piezoelectric layer \[-\].
     pub piezo_strain_max: f64,
 }
 
@@ -109,16 +109,16 @@ pub struct Outputs {
     pub voltage: f64,
     /// See [`Instant::current`].
     pub current: f64,
-    /// voltage × current [W].
+    /// voltage × current \[W\].
     pub power: f64,
-    /// ∫ power dt since the start [J] (trapezoidal over the internal sub-steps).
+    /// ∫ power dt since the start \[J\] (trapezoidal over the internal sub-steps).
     pub harvested_energy: f64,
-    /// RMS voltage [V], exponentially weighted with time constant `statistics.window`.
+    /// RMS voltage \[V\], exponentially weighted with time constant `statistics.window`.
     pub rms_voltage: f64,
-    /// Mean power [W], exponentially weighted with time constant `statistics.window`.
+    /// Mean power \[W\], exponentially weighted with time constant `statistics.window`.
     pub mean_power: f64,
     /// 1 / (time between the last two upward crossings of the tip displacement through
-    /// its running mean) [Hz]; 0 until there are two.
+    /// its running mean) \[Hz\]; 0 until there are two.
     pub frequency: f64,
     /// See [`Instant::lift`].
     pub lift: f64,
@@ -302,12 +302,12 @@ impl<P: Physics> Model<P> {
         self.phase
     }
 
-    /// The current time [s].
+    /// The current time \[s\].
     pub fn time(&self) -> f64 {
         self.time
     }
 
-    /// The end of the last internal sub-step that succeeded [s].
+    /// The end of the last internal sub-step that succeeded \[s\].
     pub fn last_successful_time(&self) -> f64 {
         self.last_successful_time
     }

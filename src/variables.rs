@@ -35,18 +35,18 @@ pub struct Parameters {
     pub preset: String,
     /// The harvester configuration.
     pub config: HarvesterConfig,
-    /// Time constant [s] of the exponentially weighted running statistics
+    /// Time constant \[s\] of the exponentially weighted running statistics
     /// (`rms_voltage`, `mean_power`).
     pub statistics_window: f64,
-    /// ζ [-] of `damping.model = modal_ratio`, kept while Rayleigh damping is active.
+    /// ζ \[-\] of `damping.model = modal_ratio`, kept while Rayleigh damping is active.
     pub modal_zeta: f64,
     /// (α, β) of `damping.model = rayleigh`, kept while modal damping is active.
     pub rayleigh: (f64, f64),
 }
 
-/// Start value of `statistics.window` [s].
+/// Start value of `statistics.window` \[s\].
 pub const DEFAULT_STATISTICS_WINDOW: f64 = 0.5;
-/// Start value of `damping.zeta` [-] (used only when `damping.model = modal_ratio`).
+/// Start value of `damping.zeta` \[-\] (used only when `damping.model = modal_ratio`).
 pub const DEFAULT_MODAL_ZETA: f64 = 0.01;
 
 impl Parameters {

@@ -1,6 +1,6 @@
 //! The exported C symbols: all 34 FMI 2.0 common and co-simulation functions, plus
 //! the 10 model-exchange-only ones (which log and return fmi2Error). Each is a
-//! one-line forward to [`super::imp`] with [`ActivePhysics`].
+//! one-line forward to [`super::imp`] with [`crate::model::ActivePhysics`].
 //!
 //! # Safety
 //! The importer must respect the FMI 2.0 C contracts: pointers are null or valid for

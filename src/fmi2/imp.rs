@@ -8,6 +8,8 @@
 //! pointers are null or valid for the stated number of elements, and an instance
 //! pointer comes from [`instantiate`] with the same `P`.
 
+#![allow(clippy::missing_safety_doc)] // the contracts are stated once, in the module docs
+
 use std::ffi::{CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -48,7 +50,17 @@ pub unsafe fn instantiate<P: Physics>(
         // SAFETY: null or a valid callbacks struct, per the FMI contract.
         let callbacks = unsafe { functions.as_ref() }?;
         let fail = |m: String| {
-            log_to(callbacks.logger, callbacks.componentEnvironment, c"?", FMI2_ERROR, Category::Error, &m);
+            // SAFETY: the importer's own logger and environment.
+            unsafe {
+                log_to(
+                    callbacks.logger,
+                    callbacks.componentEnvironment,
+                    c"?",
+                    FMI2_ERROR,
+                    Category::Error,
+                    &m,
+                )
+            };
             None
         };
         // SAFETY: null or NUL-terminated, per the FMI contract.

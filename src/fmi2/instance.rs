@@ -83,7 +83,8 @@ impl<P: Physics> Instance<P> {
         if !(always || (self.logging_on && self.categories[category as usize])) {
             return;
         }
-        log_to(self.logger, self.env, &self.name, status, category, message);
+        // SAFETY: logger and environment as handed to fmi2Instantiate by the importer.
+        unsafe { log_to(self.logger, self.env, &self.name, status, category, message) };
     }
 
     /// fmi2SetDebugLogging: `names` empty means all categories.
@@ -121,7 +122,10 @@ impl<P: Physics> Instance<P> {
 
 /// Calls the host's variadic logger with the format `"%s"` and `message` as its one
 /// argument (so a `%` in a message is never interpreted).
-pub fn log_to(
+///
+/// # Safety
+/// `logger` and `env` must be the pair the importer passed to fmi2Instantiate.
+pub unsafe fn log_to(
     logger: fmi2CallbackLogger,
     env: fmi2ComponentEnvironment,
     instance: &CStr,

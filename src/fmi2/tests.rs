@@ -363,7 +363,8 @@ fn unsupported_functions_log_and_return_error() {
     let h = Host::<A>::initialized();
     let (mut b, mut x, mut info) = (0, 0.0, fmi2EventInfo::default());
     let (b, x, info): (*mut fmi2Boolean, *mut f64, *mut fmi2EventInfo) = (&mut b, &mut x, &mut info);
-    let calls: Vec<(&str, Box<dyn Fn() -> fmi2Status>)> = vec![
+    type Call<'a> = (&'a str, Box<dyn Fn() -> fmi2Status + 'a>);
+    let calls: Vec<Call> = vec![
         ("fmi2EnterEventMode", Box::new(|| unsafe { fmi2EnterEventMode(h.c) })),
         ("fmi2NewDiscreteStates", Box::new(|| unsafe { fmi2NewDiscreteStates(h.c, info) })),
         ("fmi2EnterContinuousTimeMode", Box::new(|| unsafe { fmi2EnterContinuousTimeMode(h.c) })),

@@ -39,16 +39,16 @@ pub struct Scenario {
     /// Preset (paper, free_vibration, coarse).
     #[arg(long, default_value = "paper")]
     pub preset: String,
-    /// Flow speed [m/s] (default: the preset's fluid.flow_speed).
+    /// Flow speed \[m/s\] (default: the preset's fluid.flow_speed).
     #[arg(long)]
     pub flow_speed: Option<f64>,
-    /// Load resistance [Ohm] (default: the preset's circuit.load_resistance).
+    /// Load resistance \[Ohm\] (default: the preset's circuit.load_resistance).
     #[arg(long)]
     pub load_resistance: Option<f64>,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     #[arg(long, default_value_t = 2.0)]
     pub duration: f64,
-    /// Communication step [s].
+    /// Communication step \[s\].
     #[arg(long, default_value_t = 1e-3)]
     pub step: f64,
 }
