@@ -11,8 +11,14 @@
 //! and ships as an FMI 2.0 co-simulation FMU.
 //!
 //! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
-//! circuit) per step → outputs. Physics modules never see the C ABI; only `fmi2`
+//! circuit) per step → outputs. Physics modules never see the C ABI; only [`fmi2`]
 //! contains `unsafe`.
+//!
+//! The FMU: [`fmi2`] (C ABI, call-state table, entry guard) talks only to
+//! [`model::Model`], which holds parameters, inputs, clock and statistics and drives
+//! the physics through the [`model::Physics`] trait; [`variables`] is the one table of
+//! value references behind both the get/set dispatch and `modelDescription.xml`;
+//! [`presets`] names base configurations.
 //!
 //! # References
 //! T. Mukogawa et al., "Piezoelectric flutter energy harvesting: Absolute nodal

@@ -119,3 +119,32 @@ fn illegal_calls_are_errors_not_crashes() {
     assert!(c.do_step(1.0, 1e-3, true).is_err(), "wrong communication point");
     assert!(c.cancel_step().is_err(), "cancelStep");
 }
+
+#[test]
+fn external_circuit_port_imposes_the_terminal_voltage() {
+    let import = import();
+    let run_port = |v_term: f64| {
+        let mut c = import.instantiate_cs("port", false, false).unwrap();
+        c.setup_experiment(None, 0.0, None).unwrap();
+        c.set_string(&[vr("preset")], &[std::ffi::CString::new("coarse").unwrap()]).unwrap();
+        c.set_boolean(&[vr("circuit.external")], &[1]).unwrap();
+        c.enter_initialization_mode().unwrap();
+        c.exit_initialization_mode().unwrap();
+        let (mut voltage, mut current) = (Vec::new(), Vec::new());
+        for k in 0..200 {
+            c.set_real(&[vr("terminal_voltage")], &[v_term]).unwrap();
+            c.do_step(k as f64 * 1e-3, 1e-3, true).unwrap();
+            let mut v = [0.0; 2];
+            c.get_real(&[vr("voltage"), vr("current")], &mut v).unwrap();
+            voltage.push(v[0]);
+            current.push(v[1]);
+        }
+        (voltage, current)
+    };
+    let (v0, i0) = run_port(0.0);
+    let (v5, i5) = run_port(5.0);
+    assert!(v0.iter().all(|v| *v == 0.0), "voltage is the imposed terminal voltage");
+    assert!(v5.iter().all(|v| *v == 5.0), "voltage is the imposed terminal voltage");
+    assert!(i0.iter().chain(&i5).all(|i| i.is_finite()));
+    assert_ne!(i0, i5, "the current into the circuit responds to the terminal voltage");
+}

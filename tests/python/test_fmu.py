@@ -252,3 +252,22 @@ def test_the_logger_is_silent_unless_logging_is_on(unzipped, model, vr):
     for s in (quiet, loud):
         s.terminate()
         s.freeInstance()
+
+
+def test_the_shared_library_exports_only_fmi2_symbols(unzipped):
+    so = pathlib.Path(unzipped) / "binaries" / "linux64" / "flutter_harvester.so"
+    nm = subprocess.run(["nm", "-D", "--defined-only", str(so)], capture_output=True, text=True, check=True)
+    symbols = sorted(line.split()[-1] for line in nm.stdout.splitlines() if line.strip())
+    assert symbols and all(s.startswith("fmi2") for s in symbols), symbols
+    common_and_cs = {
+        "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
+        "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate",
+        "fmi2Reset", "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal",
+        "fmi2SetInteger", "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate",
+        "fmi2FreeFMUstate", "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+        "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+        "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+        "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    }
+    assert len(common_and_cs) == 34
+    assert common_and_cs <= set(symbols), common_and_cs - set(symbols)
