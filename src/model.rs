@@ -143,7 +143,9 @@ pub trait Physics: Clone + Send + 'static {
     fn new(config: &HarvesterConfig) -> Result<Self, ModelError>;
     /// One internal step from `t` to `t + dt`, inputs held.
     fn step(&mut self, inputs: &Inputs, t: f64, dt: f64) -> Result<(), ModelError>;
-    /// The instantaneous outputs of the current state, with the current inputs.
+    /// The instantaneous outputs of the current state, with the current inputs. Called
+    /// after every internal step (for the running statistics): keep it cheap, e.g.
+    /// return quantities computed during `step`.
     fn instant(&self, inputs: &Inputs) -> Instant;
     /// The whole dynamic state, bit-exact.
     fn save(&self) -> Vec<u8>;
@@ -263,6 +265,9 @@ pub struct Model<P: Physics = ActivePhysics> {
     terminated: bool,
     stats: Statistics,
     physics: Option<P>,
+    /// The physics' [`Instant`] for the current state and inputs (not part of the
+    /// state: recomputed on demand after a step, an input change or a restore).
+    instant: Option<Instant>,
 }
 
 impl<P: Physics> Default for Model<P> {
@@ -289,6 +294,7 @@ impl<P: Physics> Model<P> {
             terminated: false,
             stats: Statistics::default(),
             physics: None,
+            instant: None,
         }
     }
 
@@ -461,13 +467,21 @@ impl<P: Physics> Model<P> {
         }
         self.params = p;
         self.physics = None; // rebuilt from the new parameters when next needed
+        self.instant = None;
         Ok(())
     }
 
     /// The current outputs (builds the physics first if needed, in initialization).
     pub fn outputs(&mut self) -> Result<Outputs, ModelError> {
         let inputs = self.inputs;
-        let s = self.ensure_physics()?.instant(&inputs);
+        let s = match self.instant {
+            Some(s) => s,
+            None => {
+                let s = self.ensure_physics()?.instant(&inputs);
+                self.instant = Some(s);
+                s
+            }
+        };
         let st = &self.stats;
         let w = if st.weight > 0.0 { st.weight } else { 1.0 };
         Ok(Outputs {
@@ -508,6 +522,11 @@ impl<P: Physics> Model<P> {
         match v.access {
             Access::Input(_, set) => {
                 set(&mut self.inputs, x);
+                self.instant = None;
+                if self.phase != Phase::Simulation {
+                    // the physics is built with the inputs' values at initialization
+                    self.physics = None;
+                }
                 Ok(())
             }
             _ => self.set_parameter(vr, Value::Real(x)),
@@ -634,6 +653,7 @@ impl<P: Physics> Model<P> {
         let dt = h / n as f64;
         let inputs = self.inputs;
         let window = self.params.statistics_window;
+        self.instant = None;
         let physics = self.physics.as_mut().expect("built at initialization");
         for k in 0..n {
             let tk = t + k as f64 * dt;
@@ -654,6 +674,7 @@ impl<P: Physics> Model<P> {
                     ];
                     if values.iter().all(|x| x.is_finite()) {
                         self.stats.update(end, dt, &s, window);
+                        self.instant = Some(s);
                         Ok(())
                     } else {
                         Err(fail(format!("the physics produced non-finite outputs {s:?}")))
@@ -663,6 +684,7 @@ impl<P: Physics> Model<P> {
                 Err(e) => Err(e),
             };
             if let Err(e) = result {
+                self.instant = None;
                 self.time = tk;
                 self.last_successful_time = tk;
                 if matches!(e, ModelError::Discard(_)) {

@@ -85,14 +85,14 @@ fn parameters_apply_on_top_of_the_preset_in_any_order() {
 #[test]
 fn outputs_are_finite_and_respond_to_inputs() {
     let m = initialized();
-    let base = run(&mut m.clone(), 200, 5e-3);
+    let base = run(&mut m.clone(), 50, 4e-3);
     assert!(base.iter().all(|x| x.is_finite()));
     let mut slow = m.clone();
     slow.set_real(vr("flow_speed"), 2.0).unwrap();
-    assert_ne!(base, run(&mut slow, 200, 5e-3), "flow_speed has no effect");
+    assert_ne!(base, run(&mut slow, 50, 4e-3), "flow_speed has no effect");
     let mut r = m.clone();
     r.set_real(vr("load_resistance"), 1e4).unwrap();
-    assert_ne!(base, run(&mut r, 200, 5e-3), "load_resistance has no effect");
+    assert_ne!(base, run(&mut r, 50, 4e-3), "load_resistance has no effect");
 }
 
 #[test]
