@@ -3,14 +3,20 @@
 //!
 //! A preset replaces the whole [`HarvesterConfig`] base; parameters set explicitly by
 //! the importer are applied on top of it, whatever the order of the calls (see
-//! [`crate::model`]).
+//! [`crate::model`]). A preset does not change the start values of the FMU's inputs
+//! (`flow_speed`, `load_resistance`: those are fixed in modelDescription.xml);
+//! `cargo xtask run --preset` applies the preset's `fluid.flow_speed` and
+//! `circuit.load_resistance` to the inputs itself.
 
 use crate::config::HarvesterConfig;
 
 /// The presets, with a one-line description each; the first is the default.
 pub const PRESETS: &[(&str, &str)] = &[
     ("paper", "the paper's harvester, Tables 2-3, flutter run started by the §3.2 force"),
-    ("free_vibration", "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection, no starting force"),
+    (
+        "free_vibration",
+        "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection in still air, no starting force",
+    ),
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
 ];
 
@@ -22,6 +28,7 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
         "free_vibration" => {
             c.initial.tip_deflection = 0.04;
             c.excitation.force = 0.0;
+            c.fluid.flow_speed = 0.0;
         }
         "coarse" => {
             c.beam.elements = 6;
