@@ -271,3 +271,30 @@ def test_the_shared_library_exports_only_fmi2_symbols(unzipped):
     }
     assert len(common_and_cs) == 34
     assert common_and_cs <= set(symbols), common_and_cs - set(symbols)
+
+
+def test_instances_in_threads_match_serial_runs(unzipped, model, vr):
+    import threading
+
+    def scenario(i, out):
+        slave, _ = make_slave(unzipped, model, f"thread{i}")
+        initialize(slave, vr, 9.0 + 2.0 * i)
+        rows = []
+        for k in range(300):
+            slave.setReal([vr("flow_speed")], [9.0 + 2.0 * i + 0.01 * k])
+            slave.doStep(k * 1e-3, 1e-3)
+            rows.append(slave.getReal([vr(n) for n in RECORDED]))
+        slave.terminate()
+        slave.freeInstance()
+        out[i] = rows
+
+    serial, parallel = {}, {}
+    for i in range(3):
+        scenario(i, serial)
+    threads = [threading.Thread(target=scenario, args=(i, parallel)) for i in range(3)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert parallel == serial
+    assert serial[0] != serial[1]
