@@ -14,6 +14,17 @@ fn has_libclang(dir: &Path) -> bool {
     })
 }
 
+/// clang's own headers (stddef.h, …) next to the library: bindgen needs them too,
+/// and a runtime-only libclang package lacks them.
+fn has_headers(dir: &Path) -> bool {
+    std::fs::read_dir(dir.join("clang"))
+        .is_ok_and(|versions| versions.flatten().any(|v| v.path().join("include").join("stddef.h").exists()))
+}
+
+fn usable(dir: &Path) -> bool {
+    has_libclang(dir) && has_headers(dir)
+}
+
 fn candidates() -> Vec<PathBuf> {
     let mut dirs = Vec::new();
     if let Some(p) = std::env::var_os("LIBCLANG_PATH") {
@@ -30,15 +41,15 @@ fn candidates() -> Vec<PathBuf> {
         llvm.reverse(); // newest first
         dirs.extend(llvm);
     }
-    dirs.extend(
-        ["/usr/lib/x86_64-linux-gnu", "/usr/lib/aarch64-linux-gnu", "/usr/lib64", "/usr/local/lib"]
-            .map(PathBuf::from),
-    );
+    dirs.extend(["/usr/lib64", "/usr/local/lib"].map(PathBuf::from));
     dirs
 }
 
 fn find() -> Option<PathBuf> {
-    candidates().into_iter().find(|d| has_libclang(d))
+    if let Some(p) = std::env::var_os("LIBCLANG_PATH").map(PathBuf::from).filter(|p| has_libclang(p)) {
+        return Some(p); // the user's choice
+    }
+    candidates().into_iter().find(|d| usable(d))
 }
 
 /// The directory holding libclang (for `LIBCLANG_PATH`), installing it if needed.
