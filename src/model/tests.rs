@@ -175,3 +175,43 @@ fn discard_stops_at_the_last_successful_time() {
     assert!((m.last_successful_time() - 0.05).abs() < 1e-9, "{}", m.last_successful_time());
     assert!(m.do_step(m.time(), 0.01).is_err());
 }
+
+/// The [`Physics`] contract, for any implementation: determinism, bit-exact
+/// save/restore, rejection of foreign bytes, finite outputs. When the real harvester
+/// replaces the stand-in, add `physics_contract::<RealHarvester>()` next to the
+/// stand-in's.
+pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
+    let inputs = Inputs::from_config(config);
+    let dt = config.solver.time_step;
+    let advance = |p: &mut P, k0: usize, n: usize| -> Vec<u64> {
+        (k0..k0 + n)
+            .flat_map(|k| {
+                p.step(&inputs, k as f64 * dt, dt).expect("step");
+                let s = p.instant(&inputs);
+                [s.tip_displacement, s.tip_velocity, s.voltage, s.current, s.lift, s.piezo_strain_max].map(
+                    |x| {
+                        assert!(x.is_finite(), "non-finite output at step {k}");
+                        x.to_bits()
+                    },
+                )
+            })
+            .collect()
+    };
+    let mut a = P::new(config).expect("new");
+    let mut b = P::new(config).expect("new");
+    assert_eq!(advance(&mut a, 0, 50), advance(&mut b, 0, 50), "not deterministic");
+    let saved = a.save();
+    let expected = advance(&mut a, 50, 50);
+    let mut c = P::new(config).expect("new");
+    c.restore(&saved).expect("restore");
+    assert_eq!(advance(&mut c, 50, 50), expected, "restore is not bit-exact");
+    let mut d = P::new(config).expect("new");
+    assert!(d.restore(b"definitely not a state").is_err(), "foreign bytes accepted");
+    assert!(d.restore(&saved[..saved.len() / 2]).is_err(), "truncated state accepted");
+}
+
+#[test]
+fn the_stand_in_honours_the_physics_contract() {
+    physics_contract::<stand_in::StandIn>(&crate::presets::preset("coarse").unwrap());
+    physics_contract::<stand_in::StandIn>(&HarvesterConfig::paper_default());
+}
