@@ -11,8 +11,14 @@
 //! and ships as an FMI 2.0 co-simulation FMU.
 //!
 //! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
-//! circuit) per step → outputs. Physics modules never see the C ABI; only `fmi2`
+//! circuit) per step → outputs. Physics modules never see the C ABI; only [`fmi2`]
 //! contains `unsafe`.
+//!
+//! The FMU: [`fmi2`] (C ABI, call-state table, entry guard) talks only to
+//! [`model::Model`], which holds parameters, inputs, clock and statistics and drives
+//! the physics through the [`model::Physics`] trait; [`variables`] is the one table of
+//! value references behind both the get/set dispatch and `modelDescription.xml`;
+//! [`presets`] names base configurations.
 //!
 //! # References
 //! T. Mukogawa et al., "Piezoelectric flutter energy harvesting: Absolute nodal
@@ -21,8 +27,14 @@
 
 pub mod aero;
 pub mod beam;
+// config.rs writes units as `[m]`, which rustdoc reads as intra-doc links.
+#[allow(rustdoc::broken_intra_doc_links)]
 pub mod config;
 pub mod coupled;
 pub mod piezo;
+pub mod fmi2;
+pub mod model;
+pub mod presets;
+pub mod variables;
 
 pub use config::HarvesterConfig;
