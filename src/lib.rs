@@ -31,9 +31,9 @@ pub mod beam;
 #[allow(rustdoc::broken_intra_doc_links)]
 pub mod config;
 pub mod coupled;
-pub mod piezo;
 pub mod fmi2;
 pub mod model;
+pub mod piezo;
 pub mod presets;
 pub mod variables;
 

@@ -3,8 +3,8 @@
 //! statistics, and the whole state as a checked byte blob.
 //!
 //! The physics sits behind the [`Physics`] trait; the FMU uses one concrete type,
-//! [`ActivePhysics`]. Until the coupled ANCF + UVLM + piezo harvester is plugged in,
-//! that is the documented stand-in [`stand_in::StandIn`].
+//! [`ActivePhysics`]: the coupled ANCF + UVLM + piezo harvester
+//! ([`crate::coupled::harvester::Harvester`]).
 //!
 //! # Time stepping
 //! `do_step(t, h)` takes `n = ceil(h / Δt)` equal sub-steps of `h / n`
@@ -27,13 +27,12 @@
 use crate::config::HarvesterConfig;
 use crate::variables::{self, Access, Parameters, ValueReference, Variable};
 
-pub mod stand_in;
 pub mod state;
 
 use state::{Reader, Writer};
 
-/// The physics the FMU exports. Change this one line to plug in the real harvester.
-pub type ActivePhysics = stand_in::StandIn;
+/// The physics the FMU exports: the coupled harvester.
+pub type ActivePhysics = crate::coupled::harvester::Harvester;
 
 /// Relative tolerance on the communication point of `do_step`.
 pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;

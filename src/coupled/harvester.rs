@@ -2,7 +2,8 @@
 //! strongly coupled with the unsteady vortex lattice (paper §2.4, Fig. 6).
 //!
 //! # One time step t_n → t_{n+1}
-//! 1. Guess the generalised aerodynamic force at t_{n+1}, F⁰ = F_n.
+//! 1. Guess the generalised aerodynamic force at t_{n+1} by linear extrapolation,
+//!    F⁰ = 2F_n − F_{n−1}.
 //! 2. Sub-iteration k: the structure + charge trial step with the load frozen at
 //!    its generalised-α intermediate value (1 − α_f)Fᵏ + α_f F_n (the integrator
 //!    evaluates every force at t_{n+1−α_f}); then the UVLM on the trial's geometry
@@ -22,7 +23,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::aero::{AeroError, AeroState, Kinematics, Uvlm};
-use crate::beam::dynamics::{GeneralizedAlpha, NewtonSettings, SecondOrderSystem, State, StepError, Workspace};
+use crate::beam::dynamics::{
+    GeneralizedAlpha, NewtonSettings, SecondOrderSystem, State, StepError, Trial, Workspace,
+};
 use crate::beam::linalg::{BorderedBandMatrix, SystemMatrix};
 use crate::beam::model::BeamModel;
 use crate::beam::static_solver::{self, StaticSettings};
@@ -95,6 +98,9 @@ pub struct StepReport {
     pub sub_iterations: usize,
     /// Newton iterations summed over the sub-iterations.
     pub newton_iterations: usize,
+    /// Interface-Jacobian builds in this step (each costs one sub-iteration per
+    /// beam coordinate, not counted above).
+    pub jacobian_builds: usize,
 }
 
 /// The instantaneous outputs.
@@ -127,8 +133,31 @@ pub struct HarvesterState {
     pub aero: Option<AeroState>,
     /// Generalised aerodynamic force at the current time (beam free coordinates).
     pub aero_force: Vec<f64>,
+    /// The same one step earlier (for the predictor of the next step's load).
+    pub aero_force_prev: Vec<f64>,
     /// Total aerodynamic force in z at the current time [N].
     pub lift: f64,
+    /// Mean charge rate (Q_{n+1} − Q_n)/Δt over the last step [A]: the charge-
+    /// conserving current of the external port (the Newmark rate of an
+    /// algebraically constrained charge may alternate from step to step).
+    pub charge_rate: f64,
+    /// The interface Jacobian of the strong coupling in use (part of the state so
+    /// that a restored run takes the same iterations, bit for bit).
+    pub jacobian: Option<InterfaceJacobian>,
+    /// The last step converged slowly: rebuild the Jacobian at the next step.
+    pub jacobian_stale: bool,
+}
+
+/// The finite-difference Jacobian J_R = ∂F̃/∂F − I of the coupling's interface
+/// residual, and the conditions it was built for.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct InterfaceJacobian {
+    /// Flow speed [m/s] at the build.
+    pub flow_speed: f64,
+    /// Time step [s] at the build.
+    pub dt: f64,
+    /// J_R (beam free coordinates squared).
+    pub matrix: nalgebra::DMatrix<f64>,
 }
 
 /// The coupled harvester.
@@ -143,6 +172,8 @@ pub struct Harvester {
     ws: Workspace<BorderedBandMatrix>,
     force_scale: f64,
     kin: Kinematics,
+    /// LU of `state.jacobian` (derived, rebuilt on restore).
+    jacobian_lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
 }
 
 impl Harvester {
@@ -178,9 +209,19 @@ impl Harvester {
         let dim = q.len();
         let structure = State { t: 0.0, q, v: vec![0.0; dim], a: vec![0.0; dim] };
         let stations = uvlm.as_ref().map(|u| u.stations().to_vec()).unwrap_or_default();
-        let kin = Kinematics { position: vec![[0.0; 2]; stations.len()], velocity: vec![[0.0; 2]; stations.len()] };
+        let kin =
+            Kinematics { position: vec![[0.0; 2]; stations.len()], velocity: vec![[0.0; 2]; stations.len()] };
         let aero = uvlm.as_ref().map(|u| u.state().clone());
-        let state = HarvesterState { structure, aero, aero_force: vec![0.0; n], lift: 0.0 };
+        let state = HarvesterState {
+            structure,
+            aero,
+            aero_force: vec![0.0; n],
+            aero_force_prev: vec![0.0; n],
+            lift: 0.0,
+            charge_rate: 0.0,
+            jacobian: None,
+            jacobian_stale: false,
+        };
         let ws = Workspace::new(&HarvesterSystem {
             beam: &beam,
             patch: patch.as_ref(),
@@ -189,7 +230,18 @@ impl Harvester {
             force_scale,
             time_scale: s.time_step,
         });
-        let mut h = Self { config: config.clone(), beam, patch, integrator, uvlm, state, ws, force_scale, kin };
+        let mut h = Self {
+            config: config.clone(),
+            beam,
+            patch,
+            integrator,
+            uvlm,
+            state,
+            ws,
+            force_scale,
+            kin,
+            jacobian_lu: None,
+        };
         h.state.structure.a = h.consistent_acceleration()?;
         Ok(h)
     }
@@ -228,7 +280,12 @@ impl Harvester {
     pub fn set_state(&mut self, state: HarvesterState) -> Result<(), HarvesterError> {
         let dim = self.state.structure.q.len();
         let s = &state.structure;
-        if s.q.len() != dim || s.v.len() != dim || s.a.len() != dim || state.aero_force.len() != self.beam.dim() {
+        if s.q.len() != dim
+            || s.v.len() != dim
+            || s.a.len() != dim
+            || state.aero_force.len() != self.beam.dim()
+            || state.aero_force_prev.len() != self.beam.dim()
+        {
             return Err(HarvesterError::Config("state does not fit this configuration".into()));
         }
         match (&mut self.uvlm, &state.aero) {
@@ -236,6 +293,7 @@ impl Harvester {
             (None, None) => {}
             _ => return Err(HarvesterError::Config("state and configuration disagree on the fluid".into())),
         }
+        self.jacobian_lu = state.jacobian.as_ref().map(|j| j.matrix.clone().lu());
         self.state = state;
         Ok(())
     }
@@ -301,7 +359,6 @@ impl Harvester {
         if !(inputs.flow_speed >= 0.0 && inputs.flow_speed.is_finite()) {
             return Err(HarvesterError::Config(format!("flow speed {} must be ≥ 0", inputs.flow_speed)));
         }
-        let af = self.integrator.alpha_f;
         let n = self.beam.dim();
         let tol = self.config.solver.coupling_tolerance;
         let max_iter = self.config.solver.coupling_max_iterations.max(1);
@@ -320,87 +377,175 @@ impl Harvester {
             };
             let trial = self.integrator.trial_step(&sys, &self.state.structure, dt, &mut self.ws)?;
             report.newton_iterations = trial.report.iterations;
-            trial.commit(&mut self.state.structure);
+            self.commit_structure(trial, dt);
             return Ok(report);
         };
 
         let freestream = [inputs.flow_speed, 0.0, 0.0];
         let floor = 1e-3 * self.force_scale;
-        let mut f_k = f_n.clone(); // guess of F_{n+1}
-        let mut frozen = vec![0.0; n];
-        let mut f_eval = vec![0.0; n];
-        let (mut r_prev, mut omega): (Option<Vec<f64>>, f64) = (None, 0.5);
+        let (jacobian_before, stale_before) = (self.state.jacobian.clone(), self.state.jacobian_stale);
+        // Guess of F_{n+1}: linear extrapolation of the last two steps' loads.
+        let mut f_k: Vec<f64> =
+            f_n.iter().zip(&self.state.aero_force_prev).map(|(a, b)| 2.0 * a - b).collect();
         let mut guess: Option<Vec<f64>> = None;
         let result = loop {
-            for i in 0..n {
-                frozen[i] = (1.0 - af) * f_k[i] + af * f_n[i];
-            }
-            let sys = HarvesterSystem {
-                beam: &self.beam,
-                patch: self.patch.as_ref(),
-                circuit: inputs.circuit,
-                aero: &frozen,
-                force_scale: self.force_scale,
-                time_scale: self.config.solver.time_step,
-            };
-            let trial = match guess.take() {
-                Some(g) => self.integrator.trial_step_from(&sys, &self.state.structure, dt, g, &mut self.ws),
-                None => self.integrator.trial_step(&sys, &self.state.structure, dt, &mut self.ws),
-            };
-            let trial = match trial {
-                Ok(t) => t,
-                Err(e) => break Err(HarvesterError::from(e)),
-            };
+            let (trial, f_eval, lift) =
+                match self.interface_map(&mut uvlm, inputs, freestream, dt, &f_k, guess.take()) {
+                    Ok(v) => v,
+                    Err(e) => break Err(e),
+                };
             report.newton_iterations += trial.report.iterations;
             report.sub_iterations += 1;
-            Self::kinematics_into(&self.beam, &uvlm, &trial.state, &mut self.kin);
-            if let Err(e) = uvlm.evaluate(&self.kin, freestream, dt) {
-                break Err(e.into());
-            }
-            let lift = Self::map_loads(&self.beam, &uvlm, &mut f_eval);
             let r: Vec<f64> = f_eval.iter().zip(&f_k).map(|(a, b)| a - b).collect();
-            let rn = norm(&r);
             let scale = norm(&f_eval).max(floor);
-            if rn <= tol * scale {
-                break Ok((trial, lift));
+            let last_change = norm(&r) / scale;
+            if last_change <= tol {
+                break Ok((trial, f_eval, lift));
             }
             if report.sub_iterations >= max_iter {
-                break Err(HarvesterError::Coupling { iterations: report.sub_iterations, change: rn / scale });
+                break Err(HarvesterError::Coupling {
+                    iterations: report.sub_iterations,
+                    change: last_change,
+                });
             }
-            // Aitken's Δ² relaxation on the load residual.
-            if let Some(rp) = &r_prev {
-                let dr: Vec<f64> = r.iter().zip(rp).map(|(a, b)| a - b).collect();
-                let dd = dot(&dr, &dr);
-                if dd > 0.0 {
-                    omega = (-omega * dot(rp, &dr) / dd).clamp(-2.0, 2.0);
-                    if omega.abs() < 1e-3 {
-                        omega = 1e-3f64.copysign(omega);
+            if self.jacobian_is_stale(inputs.flow_speed, dt) {
+                if let Err(e) = self.build_jacobian(&mut uvlm, inputs, freestream, dt, &f_k, &f_eval, scale) {
+                    break Err(e);
+                }
+                report.jacobian_builds += 1;
+            }
+            // Quasi-Newton on the interface residual R(F) = F̃(F) − F:
+            // F ← F − J_R⁻¹ R with the finite-difference J_R of the last build.
+            let mut step = r.clone();
+            match &self.jacobian_lu {
+                Some(lu) if lu.solve_mut(&mut nalgebra::DVectorViewMut::from(&mut step[..])) => {
+                    for i in 0..n {
+                        f_k[i] -= step[i];
+                    }
+                }
+                _ => {
+                    for i in 0..n {
+                        f_k[i] += 0.5 * r[i];
                     }
                 }
             }
-            for i in 0..n {
-                f_k[i] += omega * r[i];
-            }
             guess = Some(trial.state.a.clone());
-            r_prev = Some(r);
         };
-        let outcome = result.and_then(|(trial, lift)| {
+        if report.sub_iterations > 4 {
+            // Slow convergence: the Jacobian no longer fits the motion; rebuild it next step.
+            self.state.jacobian_stale = true;
+        }
+        let outcome = result.and_then(|(trial, f_eval, lift)| {
             uvlm.commit()?;
-            Ok((trial, lift))
+            Ok((trial, f_eval, lift))
         });
-        let (trial, lift) = match outcome {
+        let (trial, f_eval, lift) = match outcome {
             Ok(v) => v,
             Err(e) => {
+                // Leave the harvester exactly at t_n (the Jacobian is part of the state).
                 self.uvlm = Some(uvlm);
+                self.state.jacobian = jacobian_before;
+                self.jacobian_lu = self.state.jacobian.as_ref().map(|j| j.matrix.clone().lu());
+                self.state.jacobian_stale = stale_before;
                 return Err(e);
             }
         };
-        trial.commit(&mut self.state.structure);
+        self.commit_structure(trial, dt);
+        std::mem::swap(&mut self.state.aero_force, &mut self.state.aero_force_prev);
         self.state.aero_force.copy_from_slice(&f_eval);
         self.state.lift = lift;
         self.state.aero = Some(uvlm.state().clone());
         self.uvlm = Some(uvlm);
         Ok(report)
+    }
+
+    /// Makes a converged trial the current structural state.
+    fn commit_structure(&mut self, trial: Trial, dt: f64) {
+        let n = self.beam.dim();
+        if let Some(p) = &self.patch {
+            let qs = p.capacitance * VOLT;
+            self.state.charge_rate = qs * (trial.state.q[n] - self.state.structure.q[n]) / dt;
+        }
+        trial.commit(&mut self.state.structure);
+    }
+
+    /// One evaluation of the interface map F ↦ F̃(F): the structure + charge trial
+    /// step under the frozen load (1 − α_f)F + α_f F_n, then the UVLM on the trial
+    /// geometry at t_{n+1}, mapped to generalised forces (Eq. 5).
+    fn interface_map(
+        &mut self,
+        uvlm: &mut Uvlm,
+        inputs: &StepInputs,
+        freestream: [f64; 3],
+        dt: f64,
+        f: &[f64],
+        guess: Option<Vec<f64>>,
+    ) -> Result<(Trial, Vec<f64>, f64), HarvesterError> {
+        let af = self.integrator.alpha_f;
+        let frozen: Vec<f64> =
+            f.iter().zip(&self.state.aero_force).map(|(a, b)| (1.0 - af) * a + af * b).collect();
+        let sys = HarvesterSystem {
+            beam: &self.beam,
+            patch: self.patch.as_ref(),
+            circuit: inputs.circuit,
+            aero: &frozen,
+            force_scale: self.force_scale,
+            time_scale: self.config.solver.time_step,
+        };
+        let trial = match guess {
+            Some(g) => self.integrator.trial_step_from(&sys, &self.state.structure, dt, g, &mut self.ws)?,
+            None => self.integrator.trial_step(&sys, &self.state.structure, dt, &mut self.ws)?,
+        };
+        Self::kinematics_into(&self.beam, uvlm, &trial.state, &mut self.kin);
+        uvlm.evaluate(&self.kin, freestream, dt)?;
+        let mut f_eval = vec![0.0; f.len()];
+        let lift = Self::map_loads(&self.beam, uvlm, &mut f_eval);
+        Ok((trial, f_eval, lift))
+    }
+
+    /// Whether the interface Jacobian must be (re)built for flow speed `u` and step
+    /// `dt`: none yet, marked stale by slow convergence, the step changed, or the
+    /// flow speed moved by more than 5 % (at least 0.05 m/s) since the build.
+    fn jacobian_is_stale(&self, u: f64, dt: f64) -> bool {
+        match &self.state.jacobian {
+            None => true,
+            Some(j) => {
+                self.state.jacobian_stale
+                    || j.dt != dt
+                    || (u - j.flow_speed).abs() > (0.05 * j.flow_speed).max(0.05)
+            }
+        }
+    }
+
+    /// Builds J_R = ∂F̃/∂F − I by forward differences of the interface map around
+    /// (F, F̃(F)) (one trial step + one aero evaluation per beam coordinate).
+    #[allow(clippy::too_many_arguments)]
+    fn build_jacobian(
+        &mut self,
+        uvlm: &mut Uvlm,
+        inputs: &StepInputs,
+        freestream: [f64; 3],
+        dt: f64,
+        f: &[f64],
+        f_eval: &[f64],
+        scale: f64,
+    ) -> Result<(), HarvesterError> {
+        let n = f.len();
+        let eps = 1e-6 * scale;
+        let mut jac = nalgebra::DMatrix::<f64>::zeros(n, n);
+        let mut fp = f.to_vec();
+        for j in 0..n {
+            fp[j] = f[j] + eps;
+            let (_, fe, _) = self.interface_map(uvlm, inputs, freestream, dt, &fp, None)?;
+            fp[j] = f[j];
+            for i in 0..n {
+                jac[(i, j)] = (fe[i] - f_eval[i]) / eps - if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        self.jacobian_lu = Some(jac.clone().lu());
+        self.state.jacobian = Some(InterfaceJacobian { flow_speed: inputs.flow_speed, dt, matrix: jac });
+        self.state.jacobian_stale = false;
+        Ok(())
     }
 
     /// The instantaneous outputs with the circuit `circuit`.
@@ -411,7 +556,17 @@ impl Harvester {
         let (charge, charge_rate, vp, c_s, strain) = match &self.patch {
             Some(p) => {
                 let qs = p.capacitance * VOLT;
-                (qs * s.q[n], qs * s.v[n], p.voltage(&self.beam, &s.q[..n]), p.capacitance, p.peak_strain(&self.beam, &s.q[..n]))
+                let rate = match circuit {
+                    Circuit::External { .. } => self.state.charge_rate,
+                    Circuit::Resistive { .. } => qs * s.v[n],
+                };
+                (
+                    qs * s.q[n],
+                    rate,
+                    p.voltage(&self.beam, &s.q[..n]),
+                    p.capacitance,
+                    p.peak_strain(&self.beam, &s.q[..n]),
+                )
             }
             None => (0.0, 0.0, 0.0, 1.0, 0.0),
         };

@@ -1,5 +1,6 @@
 //! The coupled aero–structure–electric harvester (paper §2.4, Fig. 6).
 
-pub mod monitor;
 pub mod harvester;
+pub mod monitor;
+pub mod physics;
 pub mod system;

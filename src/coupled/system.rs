@@ -224,8 +224,11 @@ mod tests {
                     let (mut p, mut mm) = if wrt_v { (v.clone(), v.clone()) } else { (q.clone(), q.clone()) };
                     p[j] += d;
                     mm[j] -= d;
-                    let (rp, rm) =
-                        if wrt_v { (residual(&q, &p), residual(&q, &mm)) } else { (residual(&p, &v), residual(&mm, &v)) };
+                    let (rp, rm) = if wrt_v {
+                        (residual(&q, &p), residual(&q, &mm))
+                    } else {
+                        (residual(&p, &v), residual(&mm, &v))
+                    };
                     for i in 0..=n {
                         let fd = (rp[i] - rm[i]) / (2.0 * d);
                         assert!(

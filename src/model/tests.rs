@@ -1,4 +1,4 @@
-//! Model-level tests: written against the [`Physics`] contract, not the stand-in's
+//! Model-level tests: written against the [`Physics`] contract, not a particular physics'
 //! numbers, so they hold for the real harvester too.
 
 use super::*;
@@ -100,7 +100,8 @@ fn save_restore_continues_bit_identically() {
     let mut m = initialized();
     run(&mut m, 50, 4e-3);
     let blob = m.save();
-    let expected = run(&mut m.clone(), 50, 4e-3);
+    let mut continued = m.clone();
+    let expected = run(&mut continued, 50, 4e-3);
     let mut other = M::new();
     other.restore(&blob).unwrap();
     let got = run(&mut other, 50, 4e-3);
@@ -108,7 +109,8 @@ fn save_restore_continues_bit_identically() {
         expected.iter().map(|x| x.to_bits()).collect::<Vec<_>>(),
         got.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
     );
-    assert_eq!(other.save().len(), blob.len());
+    // The whole state after continuing agrees too, byte for byte.
+    assert!(other.save() == continued.save(), "states diverge after the restore");
 }
 
 #[test]
@@ -211,7 +213,6 @@ pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
 }
 
 #[test]
-fn the_stand_in_honours_the_physics_contract() {
-    physics_contract::<stand_in::StandIn>(&crate::presets::preset("coarse").unwrap());
-    physics_contract::<stand_in::StandIn>(&HarvesterConfig::paper_default());
+fn the_harvester_honours_the_physics_contract() {
+    physics_contract::<crate::coupled::harvester::Harvester>(&crate::presets::preset("coarse").unwrap());
 }

@@ -198,7 +198,11 @@ mod tests {
                 qp[j] += d;
                 qm[j] -= d;
                 let fd = (p.voltage(&beam, &qp) - p.voltage(&beam, &qm)) / (2.0 * d);
-                assert!((fd - g[j]).abs() <= 1e-6 * gmax, "piezo::patch: dV_p/dq[{j}] {fd} vs {} ({curvature:?})", g[j]);
+                assert!(
+                    (fd - g[j]).abs() <= 1e-6 * gmax,
+                    "piezo::patch: dV_p/dq[{j}] {fd} vs {} ({curvature:?})",
+                    g[j]
+                );
                 let (mut gp, mut gm) = (vec![0.0; n], vec![0.0; n]);
                 p.voltage_derivatives(&beam, &qp, &mut gp, None);
                 p.voltage_derivatives(&beam, &qm, &mut gm, None);

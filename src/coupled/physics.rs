@@ -1,0 +1,83 @@
+//! The coupled harvester behind the FMU's [`Physics`] trait: the FMI layer's inputs
+//! become the circuit and the flow speed of each step; the state blob is the whole
+//! [`HarvesterState`] in postcard (little-endian bit patterns of every `f64`), so a
+//! restore continues bit-identically.
+
+use crate::config::HarvesterConfig;
+use crate::model::{Inputs, Instant, ModelError, Physics};
+use crate::piezo::circuit::Circuit;
+
+use super::harvester::{Harvester, HarvesterError, HarvesterState, StepInputs};
+
+/// Tag of the physics state inside the FMU state blob.
+const STATE_TAG: &[u8; 8] = b"HARV0001";
+
+impl Harvester {
+    /// The circuit the FMU's inputs select.
+    fn circuit_of(&self, inputs: &Inputs) -> Circuit {
+        let leakage = self.config().circuit.internal_resistance;
+        if self.config().circuit.external {
+            Circuit::External { terminal_voltage: inputs.terminal_voltage, leakage }
+        } else {
+            Circuit::Resistive { load: inputs.load_resistance, leakage }
+        }
+    }
+}
+
+fn model_error(e: HarvesterError) -> ModelError {
+    match e {
+        HarvesterError::Config(m) => ModelError::Invalid(m),
+        other => ModelError::Discard(other.to_string()),
+    }
+}
+
+impl Physics for Harvester {
+    fn new(config: &HarvesterConfig) -> Result<Self, ModelError> {
+        Harvester::new(config).map_err(model_error)
+    }
+
+    fn step(&mut self, inputs: &Inputs, _t: f64, dt: f64) -> Result<(), ModelError> {
+        let circuit = self.circuit_of(inputs);
+        self.step(&StepInputs { flow_speed: inputs.flow_speed, circuit }, dt)
+            .map(|_| ())
+            .map_err(model_error)?;
+        let s = self.snapshot(circuit);
+        let finite = [s.tip_displacement, s.tip_velocity, s.circuit.voltage, s.circuit.current, s.lift]
+            .iter()
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err(ModelError::Discard(format!(
+                "the solution became non-finite at t = {:.6} s; reduce solver.time_step",
+                s.time
+            )));
+        }
+        Ok(())
+    }
+
+    fn instant(&self, inputs: &Inputs) -> Instant {
+        let s = self.snapshot(self.circuit_of(inputs));
+        Instant {
+            tip_displacement: s.tip_displacement,
+            tip_velocity: s.tip_velocity,
+            voltage: s.circuit.voltage,
+            current: s.circuit.current,
+            lift: s.lift,
+            piezo_strain_max: s.piezo_strain_max,
+        }
+    }
+
+    fn save(&self) -> Vec<u8> {
+        let mut out = STATE_TAG.to_vec();
+        out.extend(postcard::to_allocvec(self.state()).expect("postcard serialises plain data"));
+        out
+    }
+
+    fn restore(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let payload = bytes
+            .strip_prefix(STATE_TAG.as_slice())
+            .ok_or_else(|| ModelError::Invalid("physics state is not a FlutterHarvester state".into()))?;
+        let state: HarvesterState = postcard::from_bytes(payload)
+            .map_err(|e| ModelError::Invalid(format!("physics state cannot be decoded: {e}")))?;
+        self.set_state(state).map_err(|e| ModelError::Invalid(e.to_string()))
+    }
+}
