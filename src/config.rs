@@ -70,15 +70,15 @@ impl HarvesterConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct BeamConfig {
-    /// Length L [m] along the flow (the aerodynamic chord). Table 2: 0.13 m.
+    /// Length L \[m\] along the flow (the aerodynamic chord). Table 2: 0.13 m.
     pub length: f64,
-    /// Width b [m] across the flow (the aerodynamic span). Table 2: 0.06 m.
+    /// Width b \[m\] across the flow (the aerodynamic span). Table 2: 0.06 m.
     pub width: f64,
-    /// Thickness h [m]. Table 2: 2.5e-4 m.
+    /// Thickness h \[m\]. Table 2: 2.5e-4 m.
     pub thickness: f64,
     /// Density ρ [kg/m³]. Table 2: 1400 kg/m³ (PET).
     pub density: f64,
-    /// Young's modulus E [Pa]. Table 2: 5.4 GPa (PET).
+    /// Young's modulus E \[Pa\]. Table 2: 5.4 GPa (PET).
     pub youngs_modulus: f64,
     /// Number of ANCF elements [-]. Table 2/3: 13.
     pub elements: usize,
@@ -127,19 +127,19 @@ pub enum EndCondition {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PatchConfig {
-    /// Length l_p [m] along the beam. Table 2: 0.05 m. Zero gives the bare beam.
+    /// Length l_p \[m\] along the beam. Table 2: 0.05 m. Zero gives the bare beam.
     pub length: f64,
-    /// Distance [m] of the patch's start from the root. The paper: 0 (at the root).
+    /// Distance \[m\] of the patch's start from the root. The paper: 0 (at the root).
     pub offset: f64,
-    /// Width w_p [m]. Table 2: 0.016 m.
+    /// Width w_p \[m\]. Table 2: 0.016 m.
     pub width: f64,
-    /// PVDF thickness h_p [m]. Table 2: 1.1e-4 m.
+    /// PVDF thickness h_p \[m\]. Table 2: 1.1e-4 m.
     pub pvdf_thickness: f64,
     /// PVDF density [kg/m³]. Table 2: 1780 kg/m³.
     pub pvdf_density: f64,
-    /// PVDF constant-charge Young's modulus c^D [Pa]. Table 2: 3.0 GPa.
+    /// PVDF constant-charge Young's modulus c^D \[Pa\]. Table 2: 3.0 GPa.
     pub pvdf_youngs_modulus: f64,
-    /// Thickness [m] of the PET carrier film of the patch. Table 2: 1.5e-4 m. Its
+    /// Thickness \[m\] of the PET carrier film of the patch. Table 2: 1.5e-4 m. Its
     /// density and modulus are the beam's (PET).
     pub carrier_thickness: f64,
 }
@@ -199,9 +199,9 @@ impl PiezoConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CircuitConfig {
-    /// Load resistance R [Ω]. Table 2: 1 MΩ. (An FMU input at run time.)
+    /// Load resistance R \[Ω\]. Table 2: 1 MΩ. (An FMU input at run time.)
     pub load_resistance: f64,
-    /// Internal (leakage) resistance r [Ω] of the patch. Table 2: 400 MΩ.
+    /// Internal (leakage) resistance r \[Ω\] of the patch. Table 2: 400 MΩ.
     pub internal_resistance: f64,
 }
 
@@ -222,11 +222,11 @@ impl CircuitConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum DampingConfig {
-    /// α [1/s] and β [s] given directly. Table 2/3: α = 4.5 1/s, β = 1.3e-4 s.
+    /// α [1/s] and β \[s\] given directly. Table 2/3: α = 4.5 1/s, β = 1.3e-4 s.
     Rayleigh {
         /// Mass-proportional coefficient α [1/s].
         alpha: f64,
-        /// Stiffness-proportional coefficient β [s].
+        /// Stiffness-proportional coefficient β \[s\].
         beta: f64,
     },
     /// α, β from equal damping ratios ζ₁ = ζ₂ = ζ of the first two modes (Eq. 14).
@@ -293,7 +293,7 @@ pub struct AeroConfig {
     pub panels_spanwise: usize,
     /// Spanwise spacing of the panel edges. The paper: uniform.
     pub spanwise_spacing: SpanwiseSpacing,
-    /// Total wake length [m] behind the trailing edge. Table 3: 0.13 × 1.5 m.
+    /// Total wake length \[m\] behind the trailing edge. Table 3: 0.13 × 1.5 m.
     pub wake_length: f64,
     /// Vortex core radius of the Biot–Savart kernel, as a fraction [-] of the
     /// chordwise panel length.
@@ -337,7 +337,7 @@ impl AeroConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverConfig {
-    /// Internal time step Δt [s]. Table 3: 1e-4 s. Independent of the FMI
+    /// Internal time step Δt \[s\]. Table 3: 1e-4 s. Independent of the FMI
     /// communication step.
     pub time_step: f64,
     /// Spectral radius at infinity ρ∞ [-] of the generalised-α scheme (1: no
@@ -378,9 +378,9 @@ impl SolverConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ExcitationConfig {
-    /// Total force [N]. Paper §3.2: 9.3e-2 N.
+    /// Total force \[N\]. Paper §3.2: 9.3e-2 N.
     pub force: f64,
-    /// Duration [s]. Paper §3.2: 0.1 s.
+    /// Duration \[s\]. Paper §3.2: 0.1 s.
     pub duration: f64,
 }
 
@@ -402,7 +402,7 @@ impl ExcitationConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
-    /// Initial static deflection [m] of the tip in +z, released at rest. The paper's
+    /// Initial static deflection \[m\] of the tip in +z, released at rest. The paper's
     /// free-vibration test (Fig. 8): 0.04 m; its flutter runs start straight (0).
     pub tip_deflection: f64,
 }

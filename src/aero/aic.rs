@@ -67,8 +67,8 @@ impl Layout {
 
 /// Unit-strength bound segment influences (normal velocity) on the targets.
 pub(crate) enum BoundInfluence {
-    /// Tables TS[k][l][d + N − 1], d = i − j ∈ [−(N−1), N−1], and
-    /// TC[k][l][d + N], d ∈ [−N, N−1].
+    /// Tables TS(k)[l][d + N − 1], d = i − j ∈ [−(N−1), N−1], and
+    /// TC(k)[l][d + N], d ∈ [−N, N−1].
     Toeplitz { ts: Vec<f64>, tc: Vec<f64> },
     /// Rows per target: spanwise S(k, j) at k N + j, then streamwise C(k, j) at
     /// M N + k (N+1) + j.

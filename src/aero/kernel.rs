@@ -100,7 +100,7 @@ pub struct Segments {
 }
 
 impl Segments {
-    /// An empty set with core radius `core_radius` [m].
+    /// An empty set with core radius `core_radius` \[m\].
     pub fn new(core_radius: f64) -> Self {
         Self { blocks: Vec::new(), len: 0, rc2: core_radius * core_radius }
     }
@@ -268,7 +268,7 @@ pub fn unit_normal_influences(segs: &Segments, p: [f64; 3], normal: [f64; 3], ro
 }
 
 /// Velocity vector at `p` per unit circulation of every segment separately
-/// (`out[k]` for segment k, unpadded). The strengths stored in `segs` are ignored.
+/// (`out(k)` for segment k, unpadded). The strengths stored in `segs` are ignored.
 pub fn unit_velocities(segs: &Segments, p: [f64; 3], out: &mut [[f64; 3]]) {
     assert_eq!(out.len(), segs.len(), "aero::kernel: out length mismatch");
     pulp::Arch::new().dispatch(UnitVector { segs, p, out });

@@ -39,8 +39,8 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// The lattice of `aero` on a surface of chord `chord` [m] (the beam length) and
-    /// span `span` [m] (the beam width).
+    /// The lattice of `aero` on a surface of chord `chord` \[m\] (the beam length) and
+    /// span `span` \[m\] (the beam width).
     pub fn new(aero: &AeroConfig, chord: f64, span: f64) -> Result<Self, AeroError> {
         let (m, n) = (aero.panels_chordwise, aero.panels_spanwise);
         if m == 0 || n == 0 {
@@ -55,13 +55,13 @@ impl Lattice {
         let ds = chord / m as f64;
         // Spanwise corners, exactly antisymmetric: y_j = −y_{N−j}.
         let mut y = vec![0.0; n + 1];
-        for j in 0..=n {
+        for (j, yj) in y.iter_mut().enumerate() {
             let jj = j.max(n - j); // compute the y ≥ 0 half, mirror the rest
             let v = match aero.spanwise_spacing {
                 SpanwiseSpacing::Uniform => span * ((jj as f64) / n as f64 - 0.5),
                 SpanwiseSpacing::Cosine => -0.5 * span * (std::f64::consts::PI * jj as f64 / n as f64).cos(),
             };
-            y[j] = if jj == j { v } else { -v };
+            *yj = if jj == j { v } else { -v };
         }
         if n % 2 == 0 {
             y[n / 2] = 0.0;
@@ -96,22 +96,22 @@ impl Lattice {
         self.n
     }
 
-    /// Chord c [m].
+    /// Chord c \[m\].
     pub fn chord(&self) -> f64 {
         self.chord
     }
 
-    /// Span b [m].
+    /// Span b \[m\].
     pub fn span(&self) -> f64 {
         self.span
     }
 
-    /// Material length Δs = c/M of a chordwise panel [m].
+    /// Material length Δs = c/M of a chordwise panel \[m\].
     pub fn panel_length(&self) -> f64 {
         self.chord / self.m as f64
     }
 
-    /// Absolute vortex core radius r_c [m] = `core_radius` × Δs.
+    /// Absolute vortex core radius r_c \[m\] = `core_radius` × Δs.
     pub fn core_radius(&self) -> f64 {
         self.core_radius
     }
@@ -126,7 +126,7 @@ impl Lattice {
         &self.y
     }
 
-    /// Material coordinates [m] at which the caller supplies positions and velocities:
+    /// Material coordinates \[m\] at which the caller supplies positions and velocities:
     /// the M ring lines (quarter chords), the trailing edge, the M collocation points.
     pub fn stations(&self) -> &[f64] {
         &self.stations
@@ -169,7 +169,7 @@ impl Lattice {
             let dx = g.line[k + 1][0] - g.line[k][0];
             let dz = g.line[k + 1][1] - g.line[k][1];
             let l = (dx * dx + dz * dz).sqrt();
-            if !(l > 0.0) {
+            if l.is_nan() || l <= 0.0 {
                 return Err(AeroError::Kinematics(format!("ring {k} has zero chord")));
             }
             g.normal.push([-dz / l, dx / l]);
@@ -180,7 +180,7 @@ impl Lattice {
     }
 }
 
-/// Positions (x, z) [m] and velocities (ẋ, ż) [m/s] of the surface at
+/// Positions (x, z) \[m\] and velocities (ẋ, ż) [m/s] of the surface at
 /// [`Lattice::stations`], at the time of the evaluation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Kinematics {
@@ -198,8 +198,8 @@ impl Kinematics {
         Self { position, velocity }
     }
 
-    /// A rigid flat plate: leading edge at (0, h), pitched nose-up by θ [rad] about
-    /// the material point `pivot` [m], plunge rate ḣ [m/s] and pitch rate θ̇ [rad/s].
+    /// A rigid flat plate: leading edge at (0, h), pitched nose-up by θ \[rad\] about
+    /// the material point `pivot` \[m\], plunge rate ḣ [m/s] and pitch rate θ̇ [rad/s].
     /// The material point s is at x = x_p + (s − s_p) cos θ, z = z_p − (s − s_p) sin θ,
     /// with the pivot at (x_p, z_p) = (s_p, h).
     pub fn rigid_plate(stations: &[f64], h: f64, h_dot: f64, theta: f64, theta_dot: f64, pivot: f64) -> Self {

@@ -26,18 +26,18 @@ pub struct Loads {
     pub m: usize,
     /// Spanwise panels N.
     pub n: usize,
-    /// Force [N] on each bound panel, row-major (chordwise k, spanwise j), full span.
+    /// Force \[N\] on each bound panel, row-major (chordwise k, spanwise j), full span.
     pub force: Vec<[f64; 3]>,
-    /// Pressure jump Δp [Pa] (positive: force along the ring normal), same layout.
+    /// Pressure jump Δp \[Pa\] (positive: force along the ring normal), same layout.
     pub pressure_jump: Vec<f64>,
     /// Bound ring strengths Γ [m²/s], same layout.
     pub gamma: Vec<f64>,
     /// ∂Γ/∂t [m²/s²], same layout.
     pub gamma_rate: Vec<f64>,
-    /// Material coordinate [m] of the application point of chordwise panel k's forces
+    /// Material coordinate \[m\] of the application point of chordwise panel k's forces
     /// (its quarter chord).
     pub station: Vec<f64>,
-    /// Sum of all panel forces [N].
+    /// Sum of all panel forces \[N\].
     pub total: [f64; 3],
 }
 
@@ -48,7 +48,7 @@ impl Loads {
     }
 
     /// The panel forces summed over the span per chordwise station: 2D point forces
-    /// (F_x, F_z) [N] at material coordinates [`Loads::station`]. The beam maps them to
+    /// (F_x, F_z) \[N\] at material coordinates [`Loads::station`]. The beam maps them to
     /// generalised forces with paper Eq. (5), F = Σ_k Sᵀ(s_k) F_k.
     pub fn section_forces(&self) -> Vec<[f64; 2]> {
         let mut out = vec![[0.0; 2]; self.m];
@@ -70,7 +70,7 @@ impl Loads {
         }
     }
 
-    /// Sum of the forces on spanwise strip j [N] (all chordwise panels).
+    /// Sum of the forces on spanwise strip j \[N\] (all chordwise panels).
     pub fn strip_force(&self, j: usize) -> [f64; 3] {
         let mut f = [0.0; 3];
         for k in 0..self.m {
@@ -101,12 +101,10 @@ pub(crate) fn panel(
     p: &PanelInput,
     gamma: &[f64],
     rate: &[f64],
-    m: usize,
     n: usize,
     k: usize,
     j: usize,
 ) -> (f64, [f64; 3]) {
-    let _ = m;
     let g = |kk: usize, jj: usize| gamma[kk * n + jj];
     let gij = g(k, j);
     let d_i = gij - if k > 0 { g(k - 1, j) } else { 0.0 };

@@ -22,7 +22,7 @@
 //!     // stations for its trial state; evaluate() may be called any number of times.
 //!     let kin = Kinematics::rigid_plate(&stations, 0.0, 0.0, 0.05, 0.0, 0.0);
 //!     let loads = uvlm.evaluate(&kin, [cfg.fluid.flow_speed, 0.0, 0.0], dt).unwrap();
-//!     // 2D point forces (F_x, F_z) at material coordinates loads.station[k]:
+//!     // 2D point forces (F_x, F_z) at material coordinates loads.station(k):
 //!     // the beam adds Sᵀ(s_k) F_k (paper Eq. 5).
 //!     let _f = loads.section_forces();
 //!     uvlm.commit().unwrap(); // accept the last evaluation

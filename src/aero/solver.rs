@@ -99,14 +99,14 @@ pub struct Uvlm {
 }
 
 impl Uvlm {
-    /// A lattice of `aero` on a surface of `chord` × `span` [m] in a fluid of
+    /// A lattice of `aero` on a surface of `chord` × `span` \[m\] in a fluid of
     /// density `fluid.density`, at rest (no wake).
     pub fn new(aero: &AeroConfig, fluid: &FluidConfig, chord: f64, span: f64) -> Result<Self, AeroError> {
         let lattice = Lattice::new(aero, chord, span)?;
         if !(fluid.density >= 0.0 && fluid.density.is_finite()) {
             return Err(AeroError::Config(format!("density {} must be ≥ 0", fluid.density)));
         }
-        if !(aero.wake_length >= 0.0) {
+        if aero.wake_length.is_nan() || aero.wake_length < 0.0 {
             return Err(AeroError::Config(format!("wake_length {} must be ≥ 0", aero.wake_length)));
         }
         let (m, n) = (lattice.m(), lattice.n());
@@ -196,7 +196,7 @@ impl Uvlm {
         &self.work.loads
     }
 
-    /// Solves at t_{n+1} = t_n + `dt` [s] on the trial `kin`ematics in the free stream
+    /// Solves at t_{n+1} = t_n + `dt` \[s\] on the trial `kin`ematics in the free stream
     /// `freestream` [m/s] (any vector; (U, 0, 0) for the harvester, U ≥ 0, U = 0 is still
     /// air). Exact: see [`WakeInfluence::Exact`].
     pub fn evaluate(&mut self, kin: &Kinematics, freestream: [f64; 3], dt: f64) -> Result<&Loads, AeroError> {
@@ -255,15 +255,14 @@ impl Uvlm {
             w.te_line.push([g.line[m][0], yj, g.line[m][1]]);
         }
         w.wake_lines.clear();
-        let committed_rows;
-        match mode {
+        let committed_rows = match mode {
             Mode::Steady => {
                 let u = norm(fs);
                 let far = STEADY_WAKE_CHORDS * lat.chord() / u;
                 for p in &w.te_line {
                     w.wake_lines.push([p[0] + far * fs[0], p[1] + far * fs[1], p[2] + far * fs[2]]);
                 }
-                committed_rows = 0;
+                0
             }
             Mode::Unsteady { dt, .. } => {
                 let te = g.te;
@@ -275,9 +274,9 @@ impl Uvlm {
                 for (p, v) in self.state.lines.iter().zip(&self.state.line_velocity) {
                     w.wake_lines.push([p[0] + dt * v[0], p[1] + dt * v[1], p[2] + dt * v[2]]);
                 }
-                committed_rows = self.state.row_count();
+                self.state.row_count()
             }
-        }
+        };
 
         // Cache key: everything the AIC, the shed row and the committed wake depend on.
         let mut key = Vec::with_capacity(2 * kin.position.len() + 6);
@@ -391,12 +390,12 @@ impl Uvlm {
                 let a0 = (1.0 + 2.0 * om) / (1.0 + om);
                 let a1 = -(1.0 + om);
                 let a2 = om * om / (1.0 + om);
-                for p in 0..m * n {
-                    rate[p] = (a0 * w.gamma[p] + a1 * st.gamma[p] + a2 * st.gamma_prev[p]) / dt;
+                for (p, r) in rate.iter_mut().enumerate() {
+                    *r = (a0 * w.gamma[p] + a1 * st.gamma[p] + a2 * st.gamma_prev[p]) / dt;
                 }
             } else {
-                for p in 0..m * n {
-                    rate[p] = (w.gamma[p] - st.gamma[p]) / dt;
+                for (p, r) in rate.iter_mut().enumerate() {
+                    *r = (w.gamma[p] - st.gamma[p]) / dt;
                 }
             }
         }
@@ -440,7 +439,7 @@ impl Uvlm {
                 dc: g.dc[k],
                 db: y[j + 1] - y[j],
             };
-            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &rate, m, n, k, j);
+            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &rate, n, k, j);
             loads.force[k * n + j] = f;
             loads.pressure_jump[k * n + j] = dp;
             if lay.j0 > 0 {

@@ -22,7 +22,7 @@
 //!   (k + ¼) U Δt behind the trailing edge.
 //!
 //! [`super::Uvlm::commit`] makes [W_new, W₁', …] with strengths [Γ_TE, γ₀, …] the new
-//! committed wake, truncates it ([`truncate`]) and computes the velocities.
+//! committed wake, truncates it (`truncate`) and computes the velocities.
 //!
 //! Why ¼: the alternative convention, in which the attached row spans a full step
 //! from the lattice's trailing line (newest vortex 1¼ U Δt behind the trailing edge
@@ -33,10 +33,10 @@
 //! # Segment decomposition
 //! Rings are evaluated as unique segments whose strength is the difference of the
 //! neighbouring rings (each segment once: about half the work of 4 segments per ring).
-//! Spanwise segment on line r, Q_r[j] → Q_r[j+1] (+y): γ_r[j] − γ_{r−1}[j] (γ_{−1} is
+//! Spanwise segment on line r, Q_r(j) → Q_r(j+1) (+y): γ_r(j) − γ_{r−1}(j) (γ_{−1} is
 //! the ring upstream: the trailing-edge panel's Γ, or 0 when that part is handled by
-//! the AIC; γ_L = 0). Streamwise segment of row r at corner j, Q_r[j] → Q_{r+1}[j]:
-//! γ_r[j−1] − γ_r[j] (γ_r[−1] = γ_r[N] = 0).
+//! the AIC; γ_L = 0). Streamwise segment of row r at corner j, Q_r(j) → Q_{r+1}(j):
+//! γ_r(j−1) − γ_r(j) (γ_r(−1) = γ_r(N) = 0).
 
 use serde::{Deserialize, Serialize};
 
@@ -55,7 +55,7 @@ pub struct AeroState {
     pub time_level: u64,
     /// Spanwise corner count N + 1 of each wake line.
     pub corners: usize,
-    /// Wake line points W_r[j] (x, y, z) [m], row-major (line r, corner j); line r is
+    /// Wake line points W_r(j) (x, y, z) \[m\], row-major (line r, corner j); line r is
     /// the downstream edge of row r. Empty before the first commit.
     pub lines: Vec<[f64; 3]>,
     /// Velocity [m/s] of each wake line point at t_n (same layout as `lines`).
@@ -63,14 +63,14 @@ pub struct AeroState {
     /// Flow velocity [m/s] at the trailing-edge points (x_TE, y_j, z_TE) at t_n (places
     /// the next shed line). Empty before the first commit (the free stream is used).
     pub te_velocity: Vec<[f64; 3]>,
-    /// Wake ring strengths γ_r[j] [m²/s], row-major (row r, panel j); row 0 is the most
+    /// Wake ring strengths γ_r(j) [m²/s], row-major (row r, panel j); row 0 is the most
     /// recently shed.
     pub wake_gamma: Vec<f64>,
     /// Bound ring strengths Γ at t_n [m²/s], row-major (chordwise k, spanwise j).
     pub gamma: Vec<f64>,
     /// Bound ring strengths at t_{n−1} (used by the second-order ∂Γ/∂t).
     pub gamma_prev: Vec<f64>,
-    /// The last committed time step Δt_n [s] (0 before the first commit).
+    /// The last committed time step Δt_n \[s\] (0 before the first commit).
     pub dt: f64,
     /// Number of known bound-Γ levels (1 at the start: the flow starts from Γ = 0;
     /// 2 once a step was committed: ∂Γ/∂t is then second order, BDF2).
@@ -96,7 +96,7 @@ impl AeroState {
 
     /// Number of committed wake lines L.
     pub fn line_count(&self) -> usize {
-        if self.corners == 0 { 0 } else { self.lines.len() / self.corners }
+        self.lines.len().checked_div(self.corners).unwrap_or(0)
     }
 
     /// Number of committed wake rows L (one per line).
