@@ -111,6 +111,12 @@ impl Segments {
         self.len = 0;
     }
 
+    /// Removes all segments (keeping the allocation) and sets the core radius \[m\].
+    pub fn reset(&mut self, core_radius: f64) {
+        self.clear();
+        self.rc2 = core_radius * core_radius;
+    }
+
     /// Number of segments (without padding).
     pub fn len(&self) -> usize {
         self.len

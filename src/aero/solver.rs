@@ -69,6 +69,10 @@ struct Work {
     w_committed: Vec<[f64; 3]>,
     w_generation: Option<u64>,
     generation: u64,
+    segs: Segments,
+    shed_n: Vec<f64>,
+    rhs: Vec<f64>,
+    rate: Vec<f64>,
     counts: WorkCounts,
 }
 
@@ -322,12 +326,10 @@ impl Uvlm {
                     .for_each(|(t, row)| kernel::unit_velocities(&shed, targets[t], row));
             }
             w.counts.evaluate += (size * sw) as u64;
-            let shed_n: Vec<f64> = (0..size * sw)
-                .map(|q| {
-                    let t = q / sw;
-                    dot(w.shed_unit[q], w.normals[t])
-                })
-                .collect();
+            w.shed_n.clear();
+            for (q, u) in w.shed_unit.iter().enumerate() {
+                w.shed_n.push(dot(*u, w.normals[q / sw]));
+            }
             let bound = if lat.is_uniform() && !self.direct_aic {
                 w.counts.evaluate += (m * 2 * n * 2 * m) as u64;
                 BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc)
@@ -335,7 +337,7 @@ impl Uvlm {
                 w.counts.evaluate += (size * (m * n + m * c)) as u64;
                 BoundInfluence::direct(&g.line, y, &w.targets, &w.normals, rc)
             };
-            aic::assemble(&lay, &bound, &shed_n, &mut w.aic);
+            aic::assemble(&lay, &bound, &w.shed_n, &mut w.aic);
             w.lu = Some(aic::factor(&w.aic, size));
             // The committed wake's velocity at the targets.
             let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
@@ -343,10 +345,10 @@ impl Uvlm {
             if !frozen {
                 w.w_committed.resize(size, [0.0; 3]);
                 if committed_rows > 0 {
-                    let mut segs = Segments::new(rc);
-                    wake::push_sheet(&mut segs, &w.wake_lines, &self.state.wake_gamma, n, None);
-                    segs.pad();
-                    kernel::induced_velocities(&segs, &w.targets, &mut w.w_committed);
+                    let segs = &mut w.segs;
+                    segs.reset(rc);
+                    wake::push_sheet(segs, &w.wake_lines, &self.state.wake_gamma, n, None);
+                    kernel::induced_velocities(segs, &w.targets, &mut w.w_committed);
                     w.counts.evaluate += (size * segs.len()) as u64;
                 } else {
                     w.w_committed.iter_mut().for_each(|v| *v = [0.0; 3]);
@@ -360,7 +362,9 @@ impl Uvlm {
         }
 
         // Right-hand side of Eq. (4): −(U + w − v)·n.
-        let mut rhs = vec![0.0; size];
+        let mut rhs = std::mem::take(&mut w.rhs);
+        rhs.clear();
+        rhs.resize(size, 0.0);
         for (t, r) in rhs.iter_mut().enumerate() {
             let (l, _) = lay.kj(t);
             let v = g.colloc_vel[l];
@@ -372,8 +376,9 @@ impl Uvlm {
             *r = -dot(q, w.normals[t]);
         }
         aic::solve(w.lu.as_ref().expect("factorised"), &mut rhs);
+        w.rhs = rhs;
         w.gamma.resize(m * n, 0.0);
-        for (t, &gt) in rhs.iter().enumerate() {
+        for (t, &gt) in w.rhs.iter().enumerate() {
             let (k, j) = lay.kj(t);
             w.gamma[k * n + j] = gt;
             if lay.j0 > 0 {
@@ -382,7 +387,9 @@ impl Uvlm {
         }
 
         // ∂Γ/∂t.
-        let mut rate = vec![0.0; m * n];
+        let mut rate = std::mem::take(&mut w.rate);
+        rate.clear();
+        rate.resize(m * n, 0.0);
         if let Mode::Unsteady { dt, .. } = mode {
             let st = &self.state;
             if st.history >= 2 && st.dt > 0.0 {
@@ -455,6 +462,7 @@ impl Uvlm {
             }
         }
         loads.total = total;
+        w.rate = rate;
 
         w.freestream = fs;
         match mode {
@@ -488,7 +496,7 @@ impl Uvlm {
         let c = n + 1;
         let st = &mut self.state;
         // New lines [W_new, W_1', …] and strengths [Γ_TE, γ₀, …], truncated.
-        let mut lines = w.wake_lines.clone();
+        let mut lines = std::mem::take(&mut w.wake_lines);
         let gte = &w.gamma[(m - 1) * n..m * n];
         let mut wg = Vec::with_capacity(gte.len() + st.wake_gamma.len());
         wg.extend_from_slice(gte);
@@ -506,7 +514,8 @@ impl Uvlm {
             let g = &w.geom;
             let y = self.lattice.y();
             let gm = &w.gamma;
-            let mut segs = Segments::new(self.lattice.core_radius());
+            let segs = &mut w.segs;
+            segs.reset(self.lattice.core_radius());
             for k in 0..m {
                 for j in 0..n {
                     let s = gm[k * n + j] - if k > 0 { gm[(k - 1) * n + j] } else { 0.0 };
@@ -528,8 +537,7 @@ impl Uvlm {
             let mut sheet = Vec::with_capacity(w.te_line.len() + lines.len());
             sheet.extend_from_slice(&w.te_line);
             sheet.extend_from_slice(&lines);
-            wake::push_sheet(&mut segs, &sheet, &wg, n, Some(gte));
-            segs.pad();
+            wake::push_sheet(segs, &sheet, &wg, n, Some(gte));
             // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
             // of each wake line, or all corners.
             let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };
@@ -543,7 +551,7 @@ impl Uvlm {
                 tp.extend_from_slice(&lines[r * c + jc..(r + 1) * c]);
             }
             let mut tv = vec![[0.0; 3]; tp.len()];
-            kernel::induced_velocities(&segs, &tp, &mut tv);
+            kernel::induced_velocities(segs, &tp, &mut tv);
             w.counts.commit = (tp.len() * segs.len()) as u64;
             for r in 0..=nl {
                 let dst = if r == 0 { &mut te_vel[..] } else { &mut vel[(r - 1) * c..r * c] };
