@@ -22,15 +22,17 @@
 //! kernel by 0.08 %.
 //!
 //! # Numerical layout
-//! Segments are stored as [`Segments`] (one array per component, padded to a
-//! multiple of [`LANES`] with zero-strength segments). A target point accumulates
-//! [`LANES`] independent partial sums (segment k goes to lane k mod [`LANES`]), which
-//! the compiler maps to SIMD registers, and reduces them in a fixed order at the end.
-//! The sum order depends only on the data layout: results are bit-identical for any
-//! thread count and any instruction set (no fused multiply–add is generated:
-//! Rust never contracts float operations). The hot loop runs inside
-//! [`pulp::Arch::dispatch`], which enables AVX2/FMA/AVX-512 instructions when the CPU
-//! has them (runtime detection, no `unsafe` here).
+//! [`Segments`] are stored in blocks of [`LANES`] = 8 segments, each block one array
+//! per component (structure of arrays inside the block; the last block is padded
+//! with far-away zero-strength segments). A target point accumulates [`LANES`]
+//! independent partial sums (segment k goes to lane k mod 8), which the compiler maps
+//! to SIMD registers, and reduces them pairwise in a fixed order at the end. The sum
+//! order depends only on the data layout: results are bit-identical for any thread
+//! count, and for any instruction set (only IEEE add/sub/mul/div/sqrt are used, and
+//! Rust never contracts them into fused multiply–adds). The hot loops run inside
+//! [`pulp::Arch::dispatch`] through `WithSimd` operations, which compiles them for
+//! AVX-512 or AVX2+FMA when the CPU has them (runtime detection, no `unsafe` here);
+//! per target and block: 3 square roots and 1 division for 8 lanes.
 //!
 //! # References
 //! - J. Katz, A. Plotkin, *Low-Speed Aerodynamics*, 2nd ed., 2001, §10.4.5 (straight
