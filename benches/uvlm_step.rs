@@ -60,7 +60,6 @@ fn bench_kernel(c: &mut Criterion) {
             0.01,
         );
     }
-    s.pad();
     let t: Vec<[f64; 3]> =
         (0..1056).map(|i| [1.3e-3 * (i % 132) as f64, 4.1e-3 * (i / 132) as f64, 1e-3]).collect();
     let mut out = vec![[0.0; 3]; t.len()];

@@ -98,7 +98,6 @@ impl BoundInfluence {
         for k in 0..m {
             segs.push([line[k][0], 0.0, line[k][1]], [line[k + 1][0], 0.0, line[k + 1][1]], 1.0);
         }
-        segs.pad();
         // Per target line l and offset: one row over the 2M template segments.
         let per_l: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
             .into_par_iter()
@@ -147,7 +146,6 @@ impl BoundInfluence {
                 segs.push([line[k][0], yj, line[k][1]], [line[k + 1][0], yj, line[k + 1][1]], 1.0);
             }
         }
-        segs.pad();
         let width = segs.len();
         let mut rows = vec![0.0; targets.len() * width];
         rows.par_chunks_mut(width).enumerate().for_each(|(t, row)| {

@@ -153,10 +153,6 @@ impl Segments {
         self.len += 1;
     }
 
-    /// Kept for call sites written against the flat layout: blocks are always
-    /// padded, so this does nothing.
-    pub fn pad(&mut self) {}
-
     /// Start point of segment `k`.
     pub fn a(&self, k: usize) -> [f64; 3] {
         let b = &self.blocks[k / LANES];
@@ -361,7 +357,6 @@ mod tests {
     fn one(a: [f64; 3], b: [f64; 3], g: f64, rc: f64) -> Segments {
         let mut s = Segments::new(rc);
         s.push(a, b, g);
-        s.pad();
         s
     }
 
@@ -404,7 +399,6 @@ mod tests {
         for i in 0..4 {
             s.push(p[i], p[(i + 1) % 4], g);
         }
-        s.pad();
         let v = s.velocity_at([a / 2.0, a / 2.0, 0.0]);
         let exact = 2.0 * 2f64.sqrt() * g / (PI * a);
         let err = (norm(v) - exact).abs() / exact;
@@ -425,7 +419,6 @@ mod tests {
             let t1 = 2.0 * PI * (i + 1) as f64 / n as f64;
             s.push([r * t0.cos(), r * t0.sin(), 0.0], [r * t1.cos(), r * t1.sin(), 0.0], 1.0);
         }
-        s.pad();
         let v = s.velocity_at([0.0, 0.0, 0.0]);
         let x = PI / n as f64;
         let exact = 1.0 / (2.0 * r) * x.tan() / x;
@@ -478,7 +471,6 @@ mod tests {
             let f = i as f64;
             s.push([0.1 * f, 0.02 * f, 0.0], [0.1 * f + 0.05, 0.03 * f, 0.01], 0.3 + f);
         }
-        s.pad();
         let t: Vec<[f64; 3]> = (0..21).map(|i| [0.05 * i as f64, 0.4, -0.1]).collect();
         let mut out = vec![[0.0; 3]; t.len()];
         induced_velocities(&s, &t, &mut out);

@@ -315,7 +315,6 @@ impl Uvlm {
             for j in 0..n {
                 shed.push(w.wake_lines[j], w.wake_lines[j + 1], 1.0);
             }
-            shed.pad();
             w.shed_unit.resize(size * sw, [0.0; 3]);
             {
                 use rayon::prelude::*;

@@ -234,13 +234,11 @@ mod tests {
         push_sheet(&mut s, &l, &g, n, None);
         // 3 lines × 3 spanwise + 2 rows × 4 streamwise.
         assert_eq!(s.len(), 9 + 8);
-        s.pad();
         let mut big = Segments::new(0.0);
         let (a, b, c, d) = ([0.0, 0.0, 0.0], [0.0, 3.0, 0.0], [2.0, 3.0, 0.0], [2.0, 0.0, 0.0]);
         for (p, q) in [(a, b), (b, c), (c, d), (d, a)] {
             big.push(p, q, 2.0);
         }
-        big.pad();
         for p in [[0.7, 1.1, 0.3], [5.0, -1.0, 0.2], [1.0, 1.5, -0.01]] {
             let v = s.velocity_at(p);
             let w = big.velocity_at(p);
