@@ -465,6 +465,27 @@ mod tests {
     }
 
     #[test]
+    fn instruction_set_does_not_change_bits() {
+        // The dispatched (AVX-512/AVX2 where available) and the plain scalar builds of
+        // the same loop give identical bits.
+        let mut s = Segments::new(2e-4);
+        for i in 0..37 {
+            let f = i as f64;
+            s.push(
+                [0.01 * f, 0.003 * f.sin(), 0.001],
+                [0.01 * f + 0.004, 0.003 * f.cos(), 0.0],
+                0.2 + 0.1 * f,
+            );
+        }
+        let t: Vec<[f64; 3]> = (0..19).map(|i| [0.02 * i as f64, 0.001, 0.002 * (i as f64).cos()]).collect();
+        let mut fast = vec![[0.0; 3]; t.len()];
+        induced_velocities(&s, &t, &mut fast);
+        let mut plain = vec![[0.0; 3]; t.len()];
+        pulp::Simd::vectorize(pulp::Scalar::new(), Sum { segs: &s, targets: &t, out: &mut plain });
+        assert_eq!(fast, plain, "aero::kernel: SIMD and scalar builds differ ({:?})", pulp::Arch::new());
+    }
+
+    #[test]
     fn batch_equals_single_and_unit_rows() {
         let mut s = Segments::new(0.001);
         for i in 0..13 {
