@@ -67,18 +67,18 @@ impl Layout {
 
 /// Unit-strength bound segment influences (normal velocity) on the targets.
 pub(crate) enum BoundInfluence {
-    /// Tables TS(k)[l][d + N − 1], d = i − j ∈ [−(N−1), N−1], and
-    /// TC(k)[l][d + N], d ∈ [−N, N−1].
-    Toeplitz { ts: Vec<f64>, tc: Vec<f64> },
+    /// Ring table R(l)(k)(d + N − 1), d = i − j ∈ [−(N−1), N−1]: influence of ring
+    /// (k, j) without the shed row on collocation point (l, i).
+    Toeplitz { ring: Vec<f64> },
     /// Rows per target: spanwise S(k, j) at k N + j, then streamwise C(k, j) at
     /// M N + k (N+1) + j.
     Direct { rows: Vec<f64>, width: usize },
 }
 
 impl BoundInfluence {
-    /// Block-Toeplitz tables from template segments. `line` are the ring lines (x, z),
-    /// `colloc`/`normal` the collocation points and normals (x, z), `dy` the uniform
-    /// spanwise panel width.
+    /// Block-Toeplitz ring table from template segments. `line` are the ring lines
+    /// (x, z), `colloc`/`normal` the collocation points and normals (x, z), `dy` the
+    /// uniform spanwise panel width; `ring` is a reused buffer.
     pub fn toeplitz(
         line: &[[f64; 2]],
         colloc: &[[f64; 2]],
@@ -86,6 +86,7 @@ impl BoundInfluence {
         dy: f64,
         n: usize,
         rc: f64,
+        mut ring: Vec<f64>,
     ) -> Self {
         let m = colloc.len();
         let ws = 2 * n - 1;
@@ -98,37 +99,37 @@ impl BoundInfluence {
         for k in 0..m {
             segs.push([line[k][0], 0.0, line[k][1]], [line[k + 1][0], 0.0, line[k + 1][1]], 1.0);
         }
-        // Per target line l and offset: one row over the 2M template segments.
-        let per_l: Vec<(Vec<f64>, Vec<f64>)> = (0..m)
-            .into_par_iter()
-            .map(|l| {
-                let nrm = [normal[l][0], 0.0, normal[l][1]];
-                let mut row = vec![0.0; 2 * m];
-                let mut ts = vec![0.0; m * ws];
-                let mut tc = vec![0.0; m * wc];
-                for di in 0..wc {
-                    let d = di as f64 - n as f64; // −N..N−1
-                    let p = [colloc[l][0], (d + 0.5) * dy, colloc[l][1]];
-                    kernel::unit_normal_influences(&segs, p, nrm, &mut row);
-                    for k in 0..m {
-                        if di >= 1 {
-                            ts[k * ws + di - 1] = row[k];
-                        }
-                        tc[k * wc + di] = row[m + k];
+        // Per target line l: the templates at the 2N offsets give S_k(d) (spanwise,
+        // d = i − j ∈ [−(N−1), N−1]) and C_k(d) (streamwise, d = i − corner ∈ [−N, N−1]);
+        // ring (k, d) = S_k(d) − S_{k+1}(d) + C_k(d−1) − C_k(d) (no S_{k+1} for k = M−1).
+        ring.resize(m * m * ws, 0.0);
+        ring.par_chunks_mut(m * ws).enumerate().for_each(|(l, out)| {
+            let nrm = [normal[l][0], 0.0, normal[l][1]];
+            let mut row = vec![0.0; 2 * m];
+            let mut ts = vec![0.0; m * ws];
+            let mut tc = vec![0.0; m * wc];
+            for di in 0..wc {
+                let d = di as f64 - n as f64; // −N..N−1
+                let p = [colloc[l][0], (d + 0.5) * dy, colloc[l][1]];
+                kernel::unit_normal_influences(&segs, p, nrm, &mut row);
+                for k in 0..m {
+                    if di >= 1 {
+                        ts[k * ws + di - 1] = row[k];
                     }
+                    tc[k * wc + di] = row[m + k];
                 }
-                (ts, tc)
-            })
-            .collect();
-        let mut ts = vec![0.0; m * m * ws];
-        let mut tc = vec![0.0; m * m * wc];
-        for (l, (a, b)) in per_l.iter().enumerate() {
-            for k in 0..m {
-                ts[(k * m + l) * ws..(k * m + l + 1) * ws].copy_from_slice(&a[k * ws..(k + 1) * ws]);
-                tc[(k * m + l) * wc..(k * m + l + 1) * wc].copy_from_slice(&b[k * wc..(k + 1) * wc]);
             }
-        }
-        BoundInfluence::Toeplitz { ts, tc }
+            for k in 0..m {
+                for d in 0..ws {
+                    let mut v = ts[k * ws + d] + tc[k * wc + d] - tc[k * wc + d + 1];
+                    if k + 1 < m {
+                        v -= ts[(k + 1) * ws + d];
+                    }
+                    out[k * ws + d] = v;
+                }
+            }
+        });
+        BoundInfluence::Toeplitz { ring }
     }
 
     /// Direct evaluation of every bound segment on every target.
@@ -164,28 +165,11 @@ pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &m
     let sw = 2 * n + 1;
     let ws = 2 * n - 1;
     let symmetric = lay.j0 > 0;
-    // Ring influences without the shed row: Toeplitz table R[k][l][d + N − 1], or per
-    // target rows R[t][k N + j].
-    let ring = match bound {
-        BoundInfluence::Toeplitz { ts, tc } => {
-            let wc = 2 * n;
-            let mut r = vec![0.0; m * m * ws];
-            for k in 0..m {
-                for l in 0..m {
-                    let o = (k * m + l) * ws;
-                    let sk = &ts[o..o + ws];
-                    let ck = &tc[(k * m + l) * wc..(k * m + l + 1) * wc];
-                    for d in 0..ws {
-                        let mut v = sk[d] + ck[d] - ck[d + 1];
-                        if k + 1 < m {
-                            v -= ts[((k + 1) * m + l) * ws + d];
-                        }
-                        r[o + d] = v;
-                    }
-                }
-            }
-            r
-        }
+    // Ring influences without the shed row: the Toeplitz table R[l][k][d + N − 1], or
+    // per-target rows R[t][k N + j].
+    let direct_ring;
+    let ring: &[f64] = match bound {
+        BoundInfluence::Toeplitz { ring } => ring,
         BoundInfluence::Direct { rows, width } => {
             let mut r = vec![0.0; size * m * n];
             r.par_chunks_mut(m * n).enumerate().for_each(|(t, rr)| {
@@ -202,7 +186,8 @@ pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &m
                     }
                 }
             });
-            r
+            direct_ring = r;
+            &direct_ring
         }
     };
     let toeplitz = matches!(bound, BoundInfluence::Toeplitz { .. });
@@ -221,7 +206,7 @@ pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &m
                 let t = l * nh + ih;
                 let rg = |jj: usize| -> f64 {
                     let v = if toeplitz {
-                        ring[(k * m + l) * ws + (i + n - 1 - jj)]
+                        ring[(l * m + k) * ws + (i + n - 1 - jj)]
                     } else {
                         ring[t * m * n + k * n + jj]
                     };

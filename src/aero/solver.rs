@@ -64,6 +64,7 @@ struct Work {
     loads: Loads,
     key: Vec<u64>,
     aic: Vec<f64>,
+    ring: Vec<f64>,
     lu: Option<PartialPivLu<f64>>,
     shed_unit: Vec<[f64; 3]>,
     w_committed: Vec<[f64; 3]>,
@@ -331,13 +332,17 @@ impl Uvlm {
             }
             let bound = if lat.is_uniform() && !self.direct_aic {
                 w.counts.evaluate += (m * 2 * n * 2 * m) as u64;
-                BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc)
+                let buf = std::mem::take(&mut w.ring);
+                BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc, buf)
             } else {
                 w.counts.evaluate += (size * (m * n + m * c)) as u64;
                 BoundInfluence::direct(&g.line, y, &w.targets, &w.normals, rc)
             };
             aic::assemble(&lay, &bound, &w.shed_n, &mut w.aic);
             w.lu = Some(aic::factor(&w.aic, size));
+            if let BoundInfluence::Toeplitz { ring } = bound {
+                w.ring = ring;
+            }
             // The committed wake's velocity at the targets.
             let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
                 && w.w_generation == Some(w.generation);
