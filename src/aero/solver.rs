@@ -70,7 +70,6 @@ struct Work {
     w_committed: Vec<[f64; 3]>,
     w_generation: Option<u64>,
     generation: u64,
-    segs: Segments,
     shed_n: Vec<f64>,
     rhs: Vec<f64>,
     rate: Vec<f64>,
@@ -349,11 +348,9 @@ impl Uvlm {
             if !frozen {
                 w.w_committed.resize(size, [0.0; 3]);
                 if committed_rows > 0 {
-                    let segs = &mut w.segs;
-                    segs.reset(rc);
-                    wake::push_sheet(segs, &w.wake_lines, &self.state.wake_gamma, n, None);
-                    kernel::induced_velocities(segs, &w.targets, &mut w.w_committed);
-                    w.counts.evaluate += (size * segs.len()) as u64;
+                    let sheet = kernel::Sheet::from_rings(&w.wake_lines, c, &self.state.wake_gamma, rc);
+                    kernel::sheet_velocities(&sheet, &w.targets, &mut w.w_committed);
+                    w.counts.evaluate += (size * sheet.len()) as u64;
                 } else {
                     w.w_committed.iter_mut().for_each(|v| *v = [0.0; 3]);
                 }
@@ -518,30 +515,19 @@ impl Uvlm {
             let g = &w.geom;
             let y = self.lattice.y();
             let gm = &w.gamma;
-            let segs = &mut w.segs;
-            segs.reset(self.lattice.core_radius());
-            for k in 0..m {
-                for j in 0..n {
-                    let s = gm[k * n + j] - if k > 0 { gm[(k - 1) * n + j] } else { 0.0 };
-                    segs.push([g.line[k][0], y[j], g.line[k][1]], [g.line[k][0], y[j + 1], g.line[k][1]], s);
+            // One sheet: the bound ring lines 0..=M, then the wake lines; rings: the
+            // bound rows, the shed row (lattice trailing line → W_new) and the wake.
+            let mut sheet_lines = Vec::with_capacity((m + 1) * c + lines.len());
+            for l in &g.line {
+                for &yj in y {
+                    sheet_lines.push([l[0], yj, l[1]]);
                 }
             }
-            for k in 0..m {
-                for j in 0..=n {
-                    let left = if j > 0 { gm[k * n + j - 1] } else { 0.0 };
-                    let right = if j < n { gm[k * n + j] } else { 0.0 };
-                    segs.push(
-                        [g.line[k][0], y[j], g.line[k][1]],
-                        [g.line[k + 1][0], y[j], g.line[k + 1][1]],
-                        left - right,
-                    );
-                }
-            }
-            // The sheet from the lattice's trailing line: shed row + committed rows.
-            let mut sheet = Vec::with_capacity(w.te_line.len() + lines.len());
-            sheet.extend_from_slice(&w.te_line);
-            sheet.extend_from_slice(&lines);
-            wake::push_sheet(segs, &sheet, &wg, n, Some(gte));
+            sheet_lines.extend_from_slice(&lines);
+            let mut rings = Vec::with_capacity(gm.len() + wg.len());
+            rings.extend_from_slice(gm);
+            rings.extend_from_slice(&wg);
+            let sheet = kernel::Sheet::from_rings(&sheet_lines, c, &rings, self.lattice.core_radius());
             // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
             // of each wake line, or all corners.
             let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };
@@ -555,8 +541,8 @@ impl Uvlm {
                 tp.extend_from_slice(&lines[r * c + jc..(r + 1) * c]);
             }
             let mut tv = vec![[0.0; 3]; tp.len()];
-            kernel::induced_velocities(segs, &tp, &mut tv);
-            w.counts.commit = (tp.len() * segs.len()) as u64;
+            kernel::sheet_velocities(&sheet, &tp, &mut tv);
+            w.counts.commit = (tp.len() * sheet.len()) as u64;
             for r in 0..=nl {
                 let dst = if r == 0 { &mut te_vel[..] } else { &mut vel[(r - 1) * c..r * c] };
                 for (q, v) in tv[r * hw..(r + 1) * hw].iter().enumerate() {

@@ -40,6 +40,7 @@
 
 use serde::{Deserialize, Serialize};
 
+#[cfg(test)]
 use super::kernel::Segments;
 
 /// Position of the newest shed line behind the trailing edge, as a fraction of the
@@ -133,6 +134,7 @@ impl AeroState {
 /// `gamma` (rows of `n`). `upstream` is the strength of the ring ahead of line 0 (the
 /// trailing-edge panel's Γ) or `None` when that part is accounted for elsewhere (it is
 /// then taken as 0). Zero-strength spanwise segments on line 0 are skipped.
+#[cfg(test)]
 pub(crate) fn push_sheet(
     segs: &mut Segments,
     lines: &[[f64; 3]],
