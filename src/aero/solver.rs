@@ -64,11 +64,15 @@ struct Work {
     loads: Loads,
     key: Vec<u64>,
     aic: Vec<f64>,
+    ring: Vec<f64>,
     lu: Option<PartialPivLu<f64>>,
     shed_unit: Vec<[f64; 3]>,
     w_committed: Vec<[f64; 3]>,
     w_generation: Option<u64>,
     generation: u64,
+    shed_n: Vec<f64>,
+    rhs: Vec<f64>,
+    rate: Vec<f64>,
     counts: WorkCounts,
 }
 
@@ -99,14 +103,14 @@ pub struct Uvlm {
 }
 
 impl Uvlm {
-    /// A lattice of `aero` on a surface of `chord` × `span` [m] in a fluid of
+    /// A lattice of `aero` on a surface of `chord` × `span` \[m\] in a fluid of
     /// density `fluid.density`, at rest (no wake).
     pub fn new(aero: &AeroConfig, fluid: &FluidConfig, chord: f64, span: f64) -> Result<Self, AeroError> {
         let lattice = Lattice::new(aero, chord, span)?;
         if !(fluid.density >= 0.0 && fluid.density.is_finite()) {
             return Err(AeroError::Config(format!("density {} must be ≥ 0", fluid.density)));
         }
-        if !(aero.wake_length >= 0.0) {
+        if aero.wake_length.is_nan() || aero.wake_length < 0.0 {
             return Err(AeroError::Config(format!("wake_length {} must be ≥ 0", aero.wake_length)));
         }
         let (m, n) = (lattice.m(), lattice.n());
@@ -196,7 +200,7 @@ impl Uvlm {
         &self.work.loads
     }
 
-    /// Solves at t_{n+1} = t_n + `dt` [s] on the trial `kin`ematics in the free stream
+    /// Solves at t_{n+1} = t_n + `dt` \[s\] on the trial `kin`ematics in the free stream
     /// `freestream` [m/s] (any vector; (U, 0, 0) for the harvester, U ≥ 0, U = 0 is still
     /// air). Exact: see [`WakeInfluence::Exact`].
     pub fn evaluate(&mut self, kin: &Kinematics, freestream: [f64; 3], dt: f64) -> Result<&Loads, AeroError> {
@@ -255,15 +259,14 @@ impl Uvlm {
             w.te_line.push([g.line[m][0], yj, g.line[m][1]]);
         }
         w.wake_lines.clear();
-        let committed_rows;
-        match mode {
+        let committed_rows = match mode {
             Mode::Steady => {
                 let u = norm(fs);
                 let far = STEADY_WAKE_CHORDS * lat.chord() / u;
                 for p in &w.te_line {
                     w.wake_lines.push([p[0] + far * fs[0], p[1] + far * fs[1], p[2] + far * fs[2]]);
                 }
-                committed_rows = 0;
+                0
             }
             Mode::Unsteady { dt, .. } => {
                 let te = g.te;
@@ -275,9 +278,9 @@ impl Uvlm {
                 for (p, v) in self.state.lines.iter().zip(&self.state.line_velocity) {
                     w.wake_lines.push([p[0] + dt * v[0], p[1] + dt * v[1], p[2] + dt * v[2]]);
                 }
-                committed_rows = self.state.row_count();
+                self.state.row_count()
             }
-        }
+        };
 
         // Cache key: everything the AIC, the shed row and the committed wake depend on.
         let mut key = Vec::with_capacity(2 * kin.position.len() + 6);
@@ -312,7 +315,6 @@ impl Uvlm {
             for j in 0..n {
                 shed.push(w.wake_lines[j], w.wake_lines[j + 1], 1.0);
             }
-            shed.pad();
             w.shed_unit.resize(size * sw, [0.0; 3]);
             {
                 use rayon::prelude::*;
@@ -323,32 +325,32 @@ impl Uvlm {
                     .for_each(|(t, row)| kernel::unit_velocities(&shed, targets[t], row));
             }
             w.counts.evaluate += (size * sw) as u64;
-            let shed_n: Vec<f64> = (0..size * sw)
-                .map(|q| {
-                    let t = q / sw;
-                    dot(w.shed_unit[q], w.normals[t])
-                })
-                .collect();
+            w.shed_n.clear();
+            for (q, u) in w.shed_unit.iter().enumerate() {
+                w.shed_n.push(dot(*u, w.normals[q / sw]));
+            }
             let bound = if lat.is_uniform() && !self.direct_aic {
                 w.counts.evaluate += (m * 2 * n * 2 * m) as u64;
-                BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc)
+                let buf = std::mem::take(&mut w.ring);
+                BoundInfluence::toeplitz(&g.line, &g.colloc, &g.normal, y[1] - y[0], n, rc, buf)
             } else {
                 w.counts.evaluate += (size * (m * n + m * c)) as u64;
                 BoundInfluence::direct(&g.line, y, &w.targets, &w.normals, rc)
             };
-            aic::assemble(&lay, &bound, &shed_n, &mut w.aic);
+            aic::assemble(&lay, &bound, &w.shed_n, &mut w.aic);
             w.lu = Some(aic::factor(&w.aic, size));
+            if let BoundInfluence::Toeplitz { ring } = bound {
+                w.ring = ring;
+            }
             // The committed wake's velocity at the targets.
             let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
                 && w.w_generation == Some(w.generation);
             if !frozen {
                 w.w_committed.resize(size, [0.0; 3]);
                 if committed_rows > 0 {
-                    let mut segs = Segments::new(rc);
-                    wake::push_sheet(&mut segs, &w.wake_lines, &self.state.wake_gamma, n, None);
-                    segs.pad();
-                    kernel::induced_velocities(&segs, &w.targets, &mut w.w_committed);
-                    w.counts.evaluate += (size * segs.len()) as u64;
+                    let sheet = kernel::Sheet::from_rings(&w.wake_lines, c, &self.state.wake_gamma, rc);
+                    kernel::sheet_velocities(&sheet, &w.targets, &mut w.w_committed);
+                    w.counts.evaluate += (size * sheet.len()) as u64;
                 } else {
                     w.w_committed.iter_mut().for_each(|v| *v = [0.0; 3]);
                 }
@@ -361,7 +363,9 @@ impl Uvlm {
         }
 
         // Right-hand side of Eq. (4): −(U + w − v)·n.
-        let mut rhs = vec![0.0; size];
+        let mut rhs = std::mem::take(&mut w.rhs);
+        rhs.clear();
+        rhs.resize(size, 0.0);
         for (t, r) in rhs.iter_mut().enumerate() {
             let (l, _) = lay.kj(t);
             let v = g.colloc_vel[l];
@@ -373,8 +377,9 @@ impl Uvlm {
             *r = -dot(q, w.normals[t]);
         }
         aic::solve(w.lu.as_ref().expect("factorised"), &mut rhs);
+        w.rhs = rhs;
         w.gamma.resize(m * n, 0.0);
-        for (t, &gt) in rhs.iter().enumerate() {
+        for (t, &gt) in w.rhs.iter().enumerate() {
             let (k, j) = lay.kj(t);
             w.gamma[k * n + j] = gt;
             if lay.j0 > 0 {
@@ -383,7 +388,9 @@ impl Uvlm {
         }
 
         // ∂Γ/∂t.
-        let mut rate = vec![0.0; m * n];
+        let mut rate = std::mem::take(&mut w.rate);
+        rate.clear();
+        rate.resize(m * n, 0.0);
         if let Mode::Unsteady { dt, .. } = mode {
             let st = &self.state;
             if st.history >= 2 && st.dt > 0.0 {
@@ -391,12 +398,12 @@ impl Uvlm {
                 let a0 = (1.0 + 2.0 * om) / (1.0 + om);
                 let a1 = -(1.0 + om);
                 let a2 = om * om / (1.0 + om);
-                for p in 0..m * n {
-                    rate[p] = (a0 * w.gamma[p] + a1 * st.gamma[p] + a2 * st.gamma_prev[p]) / dt;
+                for (p, r) in rate.iter_mut().enumerate() {
+                    *r = (a0 * w.gamma[p] + a1 * st.gamma[p] + a2 * st.gamma_prev[p]) / dt;
                 }
             } else {
-                for p in 0..m * n {
-                    rate[p] = (w.gamma[p] - st.gamma[p]) / dt;
+                for (p, r) in rate.iter_mut().enumerate() {
+                    *r = (w.gamma[p] - st.gamma[p]) / dt;
                 }
             }
         }
@@ -440,7 +447,7 @@ impl Uvlm {
                 dc: g.dc[k],
                 db: y[j + 1] - y[j],
             };
-            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &rate, m, n, k, j);
+            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &rate, n, k, j);
             loads.force[k * n + j] = f;
             loads.pressure_jump[k * n + j] = dp;
             if lay.j0 > 0 {
@@ -456,6 +463,7 @@ impl Uvlm {
             }
         }
         loads.total = total;
+        w.rate = rate;
 
         w.freestream = fs;
         match mode {
@@ -489,7 +497,7 @@ impl Uvlm {
         let c = n + 1;
         let st = &mut self.state;
         // New lines [W_new, W_1', …] and strengths [Γ_TE, γ₀, …], truncated.
-        let mut lines = w.wake_lines.clone();
+        let mut lines = std::mem::take(&mut w.wake_lines);
         let gte = &w.gamma[(m - 1) * n..m * n];
         let mut wg = Vec::with_capacity(gte.len() + st.wake_gamma.len());
         wg.extend_from_slice(gte);
@@ -507,30 +515,19 @@ impl Uvlm {
             let g = &w.geom;
             let y = self.lattice.y();
             let gm = &w.gamma;
-            let mut segs = Segments::new(self.lattice.core_radius());
-            for k in 0..m {
-                for j in 0..n {
-                    let s = gm[k * n + j] - if k > 0 { gm[(k - 1) * n + j] } else { 0.0 };
-                    segs.push([g.line[k][0], y[j], g.line[k][1]], [g.line[k][0], y[j + 1], g.line[k][1]], s);
+            // One sheet: the bound ring lines 0..=M, then the wake lines; rings: the
+            // bound rows, the shed row (lattice trailing line → W_new) and the wake.
+            let mut sheet_lines = Vec::with_capacity((m + 1) * c + lines.len());
+            for l in &g.line {
+                for &yj in y {
+                    sheet_lines.push([l[0], yj, l[1]]);
                 }
             }
-            for k in 0..m {
-                for j in 0..=n {
-                    let left = if j > 0 { gm[k * n + j - 1] } else { 0.0 };
-                    let right = if j < n { gm[k * n + j] } else { 0.0 };
-                    segs.push(
-                        [g.line[k][0], y[j], g.line[k][1]],
-                        [g.line[k + 1][0], y[j], g.line[k + 1][1]],
-                        left - right,
-                    );
-                }
-            }
-            // The sheet from the lattice's trailing line: shed row + committed rows.
-            let mut sheet = Vec::with_capacity(w.te_line.len() + lines.len());
-            sheet.extend_from_slice(&w.te_line);
-            sheet.extend_from_slice(&lines);
-            wake::push_sheet(&mut segs, &sheet, &wg, n, Some(gte));
-            segs.pad();
+            sheet_lines.extend_from_slice(&lines);
+            let mut rings = Vec::with_capacity(gm.len() + wg.len());
+            rings.extend_from_slice(gm);
+            rings.extend_from_slice(&wg);
+            let sheet = kernel::Sheet::from_rings(&sheet_lines, c, &rings, self.lattice.core_radius());
             // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
             // of each wake line, or all corners.
             let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };
@@ -544,8 +541,8 @@ impl Uvlm {
                 tp.extend_from_slice(&lines[r * c + jc..(r + 1) * c]);
             }
             let mut tv = vec![[0.0; 3]; tp.len()];
-            kernel::induced_velocities(&segs, &tp, &mut tv);
-            w.counts.commit = (tp.len() * segs.len()) as u64;
+            kernel::sheet_velocities(&sheet, &tp, &mut tv);
+            w.counts.commit = (tp.len() * sheet.len()) as u64;
             for r in 0..=nl {
                 let dst = if r == 0 { &mut te_vel[..] } else { &mut vel[(r - 1) * c..r * c] };
                 for (q, v) in tv[r * hw..(r + 1) * hw].iter().enumerate() {
