@@ -18,12 +18,13 @@ fn main() {
     }
     cfg.fluid.flow_speed = u;
     let mut h = Harvester::new(&cfg).unwrap();
+
     let dt = cfg.solver.time_step;
     let circuit = h.resistive(cfg.circuit.load_resistance);
     let inputs = StepInputs { flow_speed: u, circuit };
     let steps = (t_end / dt).round() as usize;
     let t0 = std::time::Instant::now();
-    let (mut sub, mut newton) = (0, 0);
+    let (mut sub, mut newton, mut builds) = (0, 0, 0);
     for k in 0..steps {
         let r = match h.step(&inputs, dt) {
             Ok(r) => r,
@@ -34,6 +35,7 @@ fn main() {
         };
         sub += r.sub_iterations;
         newton += r.newton_iterations;
+        builds += r.jacobian_builds;
         if k % ((0.01 / dt).round() as usize).max(1) == 0 {
             let s = h.snapshot(circuit);
             println!(
@@ -55,4 +57,5 @@ fn main() {
         sub as f64 / steps as f64,
         newton as f64 / steps as f64
     );
+    println!("Jacobian builds: {builds}");
 }
