@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{f8918653-0075-c4ef-d50c-0b09c81d66a4}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{bd94f0bf-73a0-d54a-c4ea-7e517a4aa16b}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -268,38 +268,42 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 48 -->
+    <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="1" max="100000" start="400"/>
+    </ScalarVariable>
+    <!-- index 49 -->
     <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" max="1" start="1e-4"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 50 -->
     <ScalarVariable name="solver.rho_inf" valueReference="901" description="spectral radius at infinity of the generalised-alpha scheme" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.9"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 51 -->
     <ScalarVariable name="solver.newton_tolerance" valueReference="902" description="relative residual tolerance of the Newton iteration" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-8"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 52 -->
     <ScalarVariable name="solver.newton_max_iterations" valueReference="903" description="maximum Newton iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="20"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 53 -->
     <ScalarVariable name="solver.coupling_tolerance" valueReference="904" description="relative tolerance of the aero-structure sub-iterations" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-6"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 54 -->
     <ScalarVariable name="solver.coupling_max_iterations" valueReference="905" description="maximum aero-structure sub-iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="30"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 55 -->
     <ScalarVariable name="excitation.force" valueReference="1000" description="total distributed force (+z) that starts the flutter, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="-100" max="100" start="0.093"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 56 -->
     <ScalarVariable name="excitation.duration" valueReference="1001" description="duration of the starting force from t = 0, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1000000" start="0.1"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 57 -->
     <ScalarVariable name="initial.tip_deflection" valueReference="1100" description="initial static tip deflection released at rest, paper §3.1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10" max="10" start="0"/>
     </ScalarVariable>

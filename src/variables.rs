@@ -595,6 +595,13 @@ pub static VARIABLES: &[Variable] = &[
         "use the mid-span symmetry plane (exact without torsion)",
         aero.symmetric
     ),
+    count!(
+        807,
+        "aero.max_wake_rows",
+        [1, 100000],
+        "cap on the committed wake rows (bounds memory, also at zero flow speed)",
+        aero.max_wake_rows
+    ),
     // ---- parameters: solver (Table 3) -------------------------------------------------
     real!(
         900,

@@ -85,7 +85,7 @@ impl From<StepError> for HarvesterError {
 /// The inputs held over a step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepInputs {
-    /// Flow speed U [m/s] along +x.
+    /// Flow speed U \[m/s\] along +x.
     pub flow_speed: f64,
     /// The circuit on the electrodes.
     pub circuit: Circuit,
@@ -106,21 +106,21 @@ pub struct StepReport {
 /// The instantaneous outputs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
-    /// Time t [s].
+    /// Time t \[s\].
     pub time: f64,
-    /// Tip displacement z(L) [m].
+    /// Tip displacement z(L) \[m\].
     pub tip_displacement: f64,
-    /// Tip velocity ż(L) [m/s].
+    /// Tip velocity ż(L) \[m/s\].
     pub tip_velocity: f64,
-    /// Patch charge Q [C].
+    /// Patch charge Q \[C\].
     pub charge: f64,
-    /// Mechanically induced voltage V_p(e) [V] (Eq. 12).
+    /// Mechanically induced voltage V_p(e) \[V\] (Eq. 12).
     pub induced_voltage: f64,
     /// Terminal voltage, power and currents of the circuit.
     pub circuit: CircuitOutputs,
-    /// Total aerodynamic force in z [N] (lift, on the full span).
+    /// Total aerodynamic force in z \[N\] (lift, on the full span).
     pub lift: f64,
-    /// Largest absolute axial strain in the PVDF [-].
+    /// Largest absolute axial strain in the PVDF \[-\].
     pub piezo_strain_max: f64,
 }
 
@@ -135,9 +135,9 @@ pub struct HarvesterState {
     pub aero_force: Vec<f64>,
     /// The same one step earlier (for the predictor of the next step's load).
     pub aero_force_prev: Vec<f64>,
-    /// Total aerodynamic force in z at the current time [N].
+    /// Total aerodynamic force in z at the current time \[N\].
     pub lift: f64,
-    /// Mean charge rate (Q_{n+1} − Q_n)/Δt over the last step [A]: the charge-
+    /// Mean charge rate (Q_{n+1} − Q_n)/Δt over the last step \[A\]: the charge-
     /// conserving current of the external port (the Newmark rate of an
     /// algebraically constrained charge may alternate from step to step).
     pub charge_rate: f64,
@@ -152,9 +152,9 @@ pub struct HarvesterState {
 /// residual, and the conditions it was built for.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct InterfaceJacobian {
-    /// Flow speed [m/s] at the build.
+    /// Flow speed \[m/s\] at the build.
     pub flow_speed: f64,
-    /// Time step [s] at the build.
+    /// Time step \[s\] at the build.
     pub dt: f64,
     /// J_R (beam free coordinates squared).
     pub matrix: nalgebra::DMatrix<f64>,
@@ -281,7 +281,7 @@ impl Harvester {
         self.uvlm.as_ref()
     }
 
-    /// Current time [s].
+    /// Current time \[s\].
     pub fn time(&self) -> f64 {
         self.state.structure.t
     }
@@ -366,7 +366,7 @@ impl Harvester {
         loads.total[2]
     }
 
-    /// Advances by `dt` [s] with the inputs held.
+    /// Advances by `dt` \[s\] with the inputs held.
     pub fn step(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(HarvesterError::Config(format!("time step {dt} must be positive")));
@@ -623,7 +623,7 @@ impl Harvester {
         }
     }
 
-    /// Electromechanical energy of the patch, Q²/(2C^S) − Q V_p [J] (0 without one).
+    /// Electromechanical energy of the patch, Q²/(2C^S) − Q V_p \[J\] (0 without one).
     pub fn electric_energy(&self) -> f64 {
         let Some(p) = &self.patch else { return 0.0 };
         let s = &self.state.structure;
@@ -632,7 +632,7 @@ impl Harvester {
         q * q / (2.0 * p.capacitance) - q * p.voltage(&self.beam, &s.q[..n])
     }
 
-    /// Kinetic + strain energy of the beam [J].
+    /// Kinetic + strain energy of the beam \[J\].
     pub fn mechanical_energy(&self) -> f64 {
         let s = &self.state.structure;
         let n = self.beam.dim();

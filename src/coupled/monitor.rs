@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Trailing-window statistics of one sampled signal.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WindowMonitor {
-    /// Window length [s].
+    /// Window length \[s\].
     window: f64,
     /// (t, value) samples inside the window, oldest first.
     samples: VecDeque<(f64, f64)>,
@@ -25,7 +25,7 @@ impl WindowMonitor {
         Self { window, samples: VecDeque::new() }
     }
 
-    /// Window length [s].
+    /// Window length \[s\].
     pub fn window(&self) -> f64 {
         self.window
     }
@@ -50,13 +50,13 @@ impl WindowMonitor {
         }
     }
 
-    /// Time span [s] the samples cover (≤ window + one sample interval).
+    /// Time span \[s\] the samples cover (≤ window + one sample interval).
     pub fn span(&self) -> f64 {
         let (a, b) = self.whole();
         b - a
     }
 
-    /// Time average of `f(value)` over [ta, tb] of the piecewise-linear signal
+    /// Time average of `f(value)` over \[ta, tb\] of the piecewise-linear signal
     /// (trapezoidal rule on each clipped segment); the newest sample when the
     /// interval is empty; 0 when there are no samples.
     fn mean_over(&self, f: &impl Fn(f64) -> f64, ta: f64, tb: f64) -> f64 {
@@ -80,7 +80,7 @@ impl WindowMonitor {
         acc / (tb - ta)
     }
 
-    /// The whole window [first sample, last sample].
+    /// The whole window \[first sample, last sample\].
     fn whole(&self) -> (f64, f64) {
         match (self.samples.front(), self.samples.back()) {
             (Some(a), Some(b)) => (a.0, b.0),
@@ -129,7 +129,7 @@ impl WindowMonitor {
         self.mean_over(&|v| v * v, a, b).sqrt()
     }
 
-    /// Dominant frequency [Hz] from the upward crossings of the window mean:
+    /// Dominant frequency \[Hz\] from the upward crossings of the window mean:
     /// (crossings − 1)/(time between the first and the last). Zero when fewer than
     /// two crossings lie in the window (no oscillation yet).
     pub fn frequency(&self) -> f64 {

@@ -2,13 +2,13 @@
 //! (scaled) patch charge, as one [`SecondOrderSystem`] for the generalised-α
 //! integrator (paper Eqs. 3 and 12–13, circuit of [`crate::piezo::circuit`]).
 //!
-//! Unknowns q = [e_free, ξ] with ξ = Q/Q_s, Q_s = C^S·(1 V), so that ξ is the
+//! Unknowns q = \[e_free, ξ\] with ξ = Q/Q_s, Q_s = C^S·(1 V), so that ξ is the
 //! open-circuit-free voltage Q/C^S in volts. Rows:
 //!
 //! ```text
 //! beam:    M ë + C ė + F_elastic(e) − Q ∂V_p/∂e = F_ext + F_aero          (Eq. 3)
-//! charge:  F_s τ [ξ̇ + (G/C^S)(Q_s ξ − C^S V_p(e))/Q_s]   = 0   (R ∥ r load)
-//!          F_s   [ξ − (V_p(e) + V_ext)/(1 V)]             = 0   (external port)
+//! charge:  F_s τ \[ξ̇ + (G/C^S)(Q_s ξ − C^S V_p(e))/Q_s\]   = 0   (R ∥ r load)
+//!          F_s   \[ξ − (V_p(e) + V_ext)/(1 V)\]             = 0   (external port)
 //! ```
 //!
 //! The charge row has zero mass (a first-order equation inside the second-order
@@ -39,14 +39,14 @@ pub struct HarvesterSystem<'a> {
     pub circuit: Circuit,
     /// The generalised aerodynamic force on the beam's free coordinates (frozen).
     pub aero: &'a [f64],
-    /// Force scale F_s [N] of the charge row.
+    /// Force scale F_s \[N\] of the charge row.
     pub force_scale: f64,
-    /// Time scale τ [s] of the charge row (the time step).
+    /// Time scale τ \[s\] of the charge row (the time step).
     pub time_scale: f64,
 }
 
 impl<'a> HarvesterSystem<'a> {
-    /// The charge scale Q_s = C^S · 1 V [C] (1 if there is no patch).
+    /// The charge scale Q_s = C^S · 1 V \[C\] (1 if there is no patch).
     pub fn charge_scale(&self) -> f64 {
         self.patch.map_or(1.0, |p| p.capacitance * VOLT)
     }

@@ -35,20 +35,20 @@ use serde::{Deserialize, Serialize};
 /// What is connected to the patch electrodes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Circuit {
-    /// A load resistance `R` [Ω] (may be `f64::INFINITY`: open circuit), with the
-    /// internal leakage `r` [Ω] in parallel.
+    /// A load resistance `R` \[Ω\] (may be `f64::INFINITY`: open circuit), with the
+    /// internal leakage `r` \[Ω\] in parallel.
     Resistive {
-        /// Load resistance R [Ω].
+        /// Load resistance R \[Ω\].
         load: f64,
-        /// Internal leakage r [Ω].
+        /// Internal leakage r \[Ω\].
         leakage: f64,
     },
-    /// The terminal voltage [V] is imposed by an external circuit; the internal
-    /// leakage `r` [Ω] stays in parallel inside the patch.
+    /// The terminal voltage \[V\] is imposed by an external circuit; the internal
+    /// leakage `r` \[Ω\] stays in parallel inside the patch.
     External {
-        /// Imposed terminal voltage V_ext [V].
+        /// Imposed terminal voltage V_ext \[V\].
         terminal_voltage: f64,
-        /// Internal leakage r [Ω].
+        /// Internal leakage r \[Ω\].
         leakage: f64,
     },
 }
@@ -57,7 +57,7 @@ pub enum Circuit {
 /// which the monolithic integrator takes it (as an extra unknown of zero mass).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CircuitResidual {
-    /// g [V/s for resistive, V for external].
+    /// g \[V/s for resistive, V for external\].
     pub g: f64,
     /// ∂g/∂Q.
     pub dg_dq: f64,
@@ -67,7 +67,7 @@ pub struct CircuitResidual {
     pub dg_dvp: f64,
 }
 
-/// Conductance `1/R + 1/r` [S] of two resistors in parallel; an infinite or zero
+/// Conductance `1/R + 1/r` \[S\] of two resistors in parallel; an infinite or zero
 /// resistance behaves as open (0 S) or short (∞ S) respectively.
 pub fn parallel_conductance(load: f64, leakage: f64) -> f64 {
     1.0 / load + 1.0 / leakage
@@ -75,7 +75,7 @@ pub fn parallel_conductance(load: f64, leakage: f64) -> f64 {
 
 impl Circuit {
     /// The circuit equation at the charge `q`, its rate `q_dot` and the patch's
-    /// mechanically induced voltage `v_p`, with the patch capacitance `c_s` [F].
+    /// mechanically induced voltage `v_p`, with the patch capacitance `c_s` \[F\].
     ///
     /// Resistive: `g = Q̇ + G (Q/C^S − V_p)`. External: `g = Q/C^S − V_p − V_ext`.
     pub fn residual(&self, q: f64, q_dot: f64, v_p: f64, c_s: f64) -> CircuitResidual {
@@ -124,13 +124,13 @@ impl Circuit {
 /// The circuit's outputs at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CircuitOutputs {
-    /// Terminal voltage V [V] (across R).
+    /// Terminal voltage V \[V\] (across R).
     pub voltage: f64,
-    /// Current into the outside circuit [A] (through R, or into the external port).
+    /// Current into the outside circuit \[A\] (through R, or into the external port).
     pub current: f64,
-    /// Power delivered to the outside circuit [W].
+    /// Power delivered to the outside circuit \[W\].
     pub power: f64,
-    /// Power dissipated in the internal leakage r [W].
+    /// Power dissipated in the internal leakage r \[W\].
     pub leakage_power: f64,
 }
 

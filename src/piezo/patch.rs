@@ -18,7 +18,7 @@
 //!
 //! # Electromechanical energy and the force on the beam
 //! With Dz constant per element (Qᵢ = Dz Aᵢ), Eq. 7 integrates to
-//! U = U_mech(e) + Σᵢ [Qᵢ²/(2Cᵢ) − Qᵢ V_p,i(e)] (the c^D term is in the laminate's
+//! U = U_mech(e) + Σᵢ \[Qᵢ²/(2Cᵢ) − Qᵢ V_p,i(e)\] (the c^D term is in the laminate's
 //! EI). Taking the charges shared as the paper does (Qᵢ = Q Cᵢ/C^S),
 //! U_el(e, Q) = Q²/(2C^S) − Q V_p(e): ∂U_el/∂Q = V (Eq. 12) and the generalised
 //! electric force on the beam is F_elec = −∂U_el/∂e = Q ∂V_p/∂e (Eq. 3). Energy
@@ -42,17 +42,17 @@ use crate::config::HarvesterConfig;
 /// The patch: where it is and the constants of V_p(e) and C^S.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Patch {
-    /// Start of the patch [m] from the root.
+    /// Start of the patch \[m\] from the root.
     pub start: f64,
-    /// End of the patch [m] from the root.
+    /// End of the patch \[m\] from the root.
     pub end: f64,
-    /// V_p = `factor` · ∫_patch κ dx, factor = b_p h_p z_c / l_p [V·m].
+    /// V_p = `factor` · ∫_patch κ dx, factor = b_p h_p z_c / l_p \[V·m\].
     pub factor: f64,
-    /// Constant-strain capacitance C^S = ε^S w_p l_p / h_p [F] (Eq. 12).
+    /// Constant-strain capacitance C^S = ε^S w_p l_p / h_p \[F\] (Eq. 12).
     pub capacitance: f64,
-    /// Distance z_c [m] of the PVDF mid-plane from the neutral axis.
+    /// Distance z_c \[m\] of the PVDF mid-plane from the neutral axis.
     pub z_c: f64,
-    /// PVDF thickness h_p [m].
+    /// PVDF thickness h_p \[m\].
     pub thickness: f64,
 }
 
@@ -75,12 +75,12 @@ impl Patch {
         })
     }
 
-    /// Patch length l_p [m].
+    /// Patch length l_p \[m\].
     pub fn length(&self) -> f64 {
         self.end - self.start
     }
 
-    /// V_p(e) [V] (Eq. 12).
+    /// V_p(e) \[V\] (Eq. 12).
     pub fn voltage(&self, beam: &BeamModel, q: &[f64]) -> f64 {
         self.factor * beam.curvature_integral(q, self.start, self.end, None, None)
     }
@@ -102,7 +102,7 @@ impl Patch {
         self.factor * k
     }
 
-    /// Largest absolute axial strain in the PVDF layer [-]: |ε + z κ| at its outer
+    /// Largest absolute axial strain in the PVDF layer \[-\]: |ε + z κ| at its outer
     /// and inner faces, z = z_c ± h_p/2, at 8 points per element along the patch.
     pub fn peak_strain(&self, beam: &BeamModel, q: &[f64]) -> f64 {
         let n = 8 * beam.elements.len().max(1);
