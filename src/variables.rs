@@ -15,7 +15,7 @@
 //! - Inputs (continuous, settable in every state that allows fmi2Set*).
 //! - Outputs (continuous, `initial="calculated"`).
 
-use crate::config::{DampingConfig, EndCondition, HarvesterConfig, SpanwiseSpacing};
+use crate::config::{Curvature, DampingConfig, EndCondition, HarvesterConfig, SpanwiseSpacing};
 use crate::model::{Inputs, Outputs};
 
 mod xml;
@@ -115,6 +115,15 @@ pub static SPANWISE_SPACING: EnumType = EnumType {
     items: &[
         ("uniform", "equal panel widths (the paper's)"),
         ("cosine", "cosine spacing, finer at the tips"),
+    ],
+};
+/// [`Curvature`] as an enumeration.
+pub static CURVATURE: EnumType = EnumType {
+    name: "Curvature",
+    description: "bending curvature measure of the ANCF element",
+    items: &[
+        ("paper", "kappa = n^T r_xx (the paper's, exact for |r_x| = 1)"),
+        ("exact", "kappa = (r_x x r_xx) / |r_x|^3"),
     ],
 };
 /// The damping model as an enumeration.
@@ -395,6 +404,46 @@ pub static VARIABLES: &[Variable] = &[
     count!(205, "beam.elements", [1, 500], "number of ANCF elements, Table 2/3", beam.elements),
     end_condition!(206, "beam.root", "boundary condition at x = 0 (the paper: clamped)", beam.root),
     end_condition!(207, "beam.tip", "boundary condition at x = L (the paper: free)", beam.tip),
+    Variable {
+        vr: 208,
+        name: "beam.curvature",
+        unit: None,
+        min: None,
+        max: None,
+        description: "bending curvature measure (the paper's n^T r_xx, or the exact one)",
+        access: Access::Enum(
+            &CURVATURE,
+            |p: &Parameters| match p.config.beam.curvature {
+                Curvature::Paper => 1,
+                Curvature::Exact => 2,
+            },
+            |p: &mut Parameters, v: i32| {
+                p.config.beam.curvature = if v == 2 { Curvature::Exact } else { Curvature::Paper };
+            },
+        ),
+    },
+    count!(
+        209,
+        "beam.axial_gauss_points",
+        [1, 6],
+        "Gauss points of the axial energy (2: no membrane locking)",
+        beam.axial_gauss_points
+    ),
+    real!(
+        210,
+        "beam.axial_stabilisation",
+        None,
+        [0.0, 1e3],
+        "weight c of the midpoint term that removes the 2-point rule's zero-energy axial mode",
+        beam.axial_stabilisation
+    ),
+    count!(
+        211,
+        "beam.bending_gauss_points",
+        [1, 6],
+        "Gauss points of the bending energy",
+        beam.bending_gauss_points
+    ),
     // ---- parameters: patch (Table 2) --------------------------------------------------
     real!(
         300,

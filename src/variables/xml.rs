@@ -6,7 +6,8 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
 use super::{
-    Access, BaseType, Causality, DAMPING_MODEL, END_CONDITION, SPANWISE_SPACING, VARIABLES, start_value,
+    Access, BaseType, CURVATURE, Causality, DAMPING_MODEL, END_CONDITION, SPANWISE_SPACING, VARIABLES,
+    start_value,
 };
 use crate::model::state::fnv1a64;
 
@@ -167,7 +168,7 @@ fn units(w: &mut W) -> io::Result<()> {
 
 fn type_definitions(w: &mut W) -> io::Result<()> {
     w.create_element("TypeDefinitions").write_inner_content(|w| {
-        for t in [&END_CONDITION, &SPANWISE_SPACING, &DAMPING_MODEL] {
+        for t in [&END_CONDITION, &SPANWISE_SPACING, &CURVATURE, &DAMPING_MODEL] {
             w.create_element("SimpleType")
                 .with_attribute(("name", t.name))
                 .with_attribute(("description", t.description))

@@ -4,3 +4,4 @@
 
 mod aero;
 mod beam;
+mod coupled;

@@ -1,0 +1,121 @@
+//! Validation of the coupled harvester's electromechanics (issue 3).
+
+use flutter_harvester::HarvesterConfig;
+use flutter_harvester::beam::damping::modes_of;
+use flutter_harvester::coupled::harvester::{Harvester, StepInputs};
+use flutter_harvester::coupled::monitor::WindowMonitor;
+use flutter_harvester::piezo::circuit::Circuit;
+
+/// The paper's harvester in vacuum, undamped, released from a small tip deflection.
+fn free_vibration_config() -> HarvesterConfig {
+    let mut c = HarvesterConfig::paper_default();
+    c.fluid.density = 0.0;
+    c.excitation.force = 0.0;
+    c.initial.tip_deflection = 1e-3;
+    c.damping = flutter_harvester::config::DampingConfig::Rayleigh { alpha: 0.0, beta: 0.0 };
+    c.circuit.internal_resistance = 1e18; // no leakage: a true open circuit
+    c
+}
+
+/// Frequency of the tip response over `t_end` seconds with the given load.
+fn tip_frequency(load: f64) -> f64 {
+    let cfg = free_vibration_config();
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = Circuit::Resistive { load, leakage: cfg.circuit.internal_resistance };
+    let inputs = StepInputs { flow_speed: 0.0, circuit };
+    let dt = cfg.solver.time_step;
+    let mut mon = WindowMonitor::new(10.0);
+    for _ in 0..8000 {
+        h.step(&inputs, dt).expect("coupled::harvester step");
+        let s = h.snapshot(circuit);
+        mon.push(s.time, s.tip_displacement);
+    }
+    mon.frequency()
+}
+
+/// Open- vs short-circuit frequency shift against the single-mode relation of
+/// VALIDATION-DATA.md ("Single-mode check", Erturk–Inman form):
+/// ω_oc² = ω_sc² (1 + χ²/(C^S k)). Linearised at the straight beam, V_p ≈ gᵀq
+/// (g = ∂V_p/∂q), the short circuit (V = 0, Q = C^S V_p) has K_sc = K₀ − C^S g gᵀ and
+/// the open circuit (Q fixed) K₀; with φ the mass-normalised first short-circuit
+/// mode, k = ω_sc² and χ = C^S gᵀφ, so χ²/(C^S k) = C^S (gᵀφ)²/ω_sc².
+/// Frequencies from 0.8 s time histories (R = 1 mΩ and 1e15 Ω, no leakage);
+/// tolerance: 3 % of the shift (the single-mode relation neglects the coupling to
+/// higher modes, ~1e-3 of it here).
+#[test]
+fn open_vs_short_circuit_frequency_shift() {
+    let cfg = free_vibration_config();
+    let h = Harvester::new(&cfg).unwrap();
+    let beam = h.beam();
+    let patch = h.patch().expect("the paper harvester has a patch");
+    let q0 = beam.reference();
+    let mut g = vec![0.0; beam.dim()];
+    patch.voltage_derivatives(beam, &q0, &mut g, None);
+    let k0 = beam.tangent_stiffness(&q0).to_dense();
+    let m = beam.mass_matrix().to_dense();
+    let gv = nalgebra::DVector::from_vec(g);
+    let k_sc = &k0 - patch.capacitance * &gv * gv.transpose();
+    let modes = modes_of(&k_sc, &m);
+    let phi = modes.shapes.column(0);
+    let w_sc = modes.omega[0];
+    let shift_theory = patch.capacitance * gv.dot(&phi).powi(2) / (w_sc * w_sc);
+
+    let f_sc = tip_frequency(1e-3);
+    let f_oc = tip_frequency(1e15);
+    let shift = (f_oc / f_sc).powi(2) - 1.0;
+    println!(
+        "f_sc = {f_sc:.6} Hz (eigen {:.6}), f_oc = {f_oc:.6} Hz, shift {shift:.5e}, single-mode {shift_theory:.5e}",
+        w_sc / std::f64::consts::TAU
+    );
+    assert!(
+        (f_sc - w_sc / std::f64::consts::TAU).abs() < 1e-3 * f_sc,
+        "coupled::system / piezo::patch: short-circuit frequency {f_sc} vs eigenvalue {}",
+        w_sc / std::f64::consts::TAU
+    );
+    assert!(shift > 0.0, "piezo::patch: the open circuit must be stiffer (shift {shift})");
+    assert!(
+        (shift - shift_theory).abs() <= 0.03 * shift_theory,
+        "piezo::patch / coupled::system: oc/sc shift {shift:.5e} vs single-mode {shift_theory:.5e}"
+    );
+}
+
+/// Energy balance of the electromechanical coupling in vacuum, undamped, R = 1 MΩ:
+/// over 0.2 s the beam's mechanical energy lost equals the electric coupling energy
+/// gained plus the Joule heat ∫ V²/R dt (trapezoidal on the step ends). Reference: the
+/// energy identity of Eqs. 3, 12–13 (piezo::patch docs); with the sign of F_elec
+/// reversed the balance is off by the whole exchanged energy. Tolerance 1e-3 of the
+/// heat: the time discretisation of the quadrature (Δt = 1e-5 s, ρ∞ = 1).
+#[test]
+fn electromechanical_energy_balance() {
+    let mut cfg = free_vibration_config();
+    cfg.initial.tip_deflection = 0.02;
+    cfg.solver.time_step = 1e-5;
+    cfg.solver.rho_inf = 1.0;
+    cfg.circuit.internal_resistance = 4e8;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: 0.0, circuit };
+    let dt = cfg.solver.time_step;
+    let e0 = h.mechanical_energy() + h.electric_energy();
+    let mut heat = 0.0;
+    let conductance = 1.0 / cfg.circuit.load_resistance + 1.0 / cfg.circuit.internal_resistance;
+    let mut p_prev = {
+        let v = h.snapshot(circuit).circuit.voltage;
+        conductance * v * v
+    };
+    for _ in 0..20000 {
+        h.step(&inputs, dt).unwrap();
+        let v = h.snapshot(circuit).circuit.voltage;
+        let p = conductance * v * v;
+        heat += 0.5 * (p + p_prev) * dt;
+        p_prev = p;
+    }
+    let e1 = h.mechanical_energy() + h.electric_energy();
+    let imbalance = (e0 - e1 - heat).abs();
+    println!("E0 {e0:.6e} J, E1 {e1:.6e} J, heat {heat:.6e} J, imbalance {imbalance:.3e} J");
+    assert!(heat > 0.0);
+    assert!(
+        imbalance <= 1e-3 * heat,
+        "coupled::system: energy imbalance {imbalance:.3e} J vs Joule heat {heat:.3e} J"
+    );
+}
