@@ -6,7 +6,10 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let u: f64 = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(15.0);
     let t_end: f64 = args.get(2).map(|s| s.parse().unwrap()).unwrap_or(0.3);
-    let mut cfg = HarvesterConfig::paper_default();
+    let mut cfg = match std::env::var("PRESET") {
+        Ok(p) => flutter_harvester::presets::preset(&p).expect("unknown preset"),
+        Err(_) => HarvesterConfig::paper_default(),
+    };
     if let Some(m) = args.get(3) {
         cfg.aero.panels_chordwise = m.parse().unwrap();
     }

@@ -101,6 +101,8 @@ pub struct StepReport {
     /// Interface-Jacobian builds in this step (each costs one sub-iteration per
     /// beam coordinate, not counted above).
     pub jacobian_builds: usize,
+    /// Failed attempts retried as two half steps.
+    pub halvings: usize,
 }
 
 /// The instantaneous outputs.
@@ -367,7 +369,39 @@ impl Harvester {
     }
 
     /// Advances by `dt` \[s\] with the inputs held.
+    ///
+    /// A step whose structural Newton iteration or aero–structure coupling fails is
+    /// retried as two half steps (down to Δt/16) before the failure is reported; the
+    /// harvester is left unchanged by a failed attempt.
     pub fn step(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
+        self.step_halving(inputs, dt, 0)
+    }
+
+    /// [`Harvester::step`] with `depth` halvings already taken.
+    fn step_halving(
+        &mut self,
+        inputs: &StepInputs,
+        dt: f64,
+        depth: u32,
+    ) -> Result<StepReport, HarvesterError> {
+        const MAX_HALVINGS: u32 = 4;
+        match self.step_once(inputs, dt) {
+            Err(HarvesterError::Coupling { .. } | HarvesterError::Structure(_)) if depth < MAX_HALVINGS => {
+                let a = self.step_halving(inputs, 0.5 * dt, depth + 1)?;
+                let b = self.step_halving(inputs, 0.5 * dt, depth + 1)?;
+                Ok(StepReport {
+                    sub_iterations: a.sub_iterations + b.sub_iterations,
+                    newton_iterations: a.newton_iterations + b.newton_iterations,
+                    jacobian_builds: a.jacobian_builds + b.jacobian_builds,
+                    halvings: 1 + a.halvings + b.halvings,
+                })
+            }
+            other => other,
+        }
+    }
+
+    /// One attempt at a step of `dt`.
+    fn step_once(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
         if !(dt > 0.0 && dt.is_finite()) {
             return Err(HarvesterError::Config(format!("time step {dt} must be positive")));
         }
@@ -404,6 +438,7 @@ impl Harvester {
             f_n.iter().zip(&self.state.aero_force_prev).map(|(a, b)| 2.0 * a - b).collect();
         let mut guess: Option<Vec<f64>> = None;
         let mut previous: Option<(Vec<f64>, Vec<f64>)> = None; // (F, R) of the last sub-iteration
+        let mut rebuilt_this_step = false;
         let result = loop {
             let (trial, f_eval, lift) =
                 match self.interface_map(&mut uvlm, inputs, freestream, dt, &f_k, guess.take()) {
@@ -424,7 +459,12 @@ impl Harvester {
                     change: last_change,
                 });
             }
-            if self.jacobian_is_stale(inputs.flow_speed, dt) {
+            // Rebuild the Jacobian when it is stale, or (once per step) at the current
+            // iterate when it no longer contracts the residual (large-amplitude motion
+            // far from where it was built).
+            let diverging = previous.as_ref().is_some_and(|(_, rp)| last_change > 0.5 * norm(rp) / scale);
+            if self.jacobian_is_stale(inputs.flow_speed, dt) || (diverging && !rebuilt_this_step) {
+                rebuilt_this_step = true;
                 if let Err(e) = self.build_jacobian(&mut uvlm, inputs, freestream, dt, &f_k, &f_eval, scale) {
                     break Err(e);
                 }

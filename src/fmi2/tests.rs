@@ -1,7 +1,7 @@
 //! Tests of the C ABI: exact signatures against the `fmi-sys` typedefs (at compile
 //! time), and the entry guard — illegal call sequences, null pointers, unknown value
 //! references, invalid values, discard, panic — driven through the C functions.
-//! They rely only on the [`Physics`] contract, not on the stand-in's numbers.
+//! They rely only on the [`Physics`] contract, not on particular numbers of the physics.
 
 use std::cell::RefCell;
 use std::ffi::{CStr, CString, c_char, c_void};

@@ -179,9 +179,7 @@ fn discard_stops_at_the_last_successful_time() {
 }
 
 /// The [`Physics`] contract, for any implementation: determinism, bit-exact
-/// save/restore, rejection of foreign bytes, finite outputs. When the real harvester
-/// replaces the stand-in, add `physics_contract::<RealHarvester>()` next to the
-/// stand-in's.
+/// save/restore, rejection of foreign bytes, finite outputs.
 pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
     let inputs = Inputs::from_config(config);
     let dt = config.solver.time_step;

@@ -98,7 +98,8 @@ impl Circuit {
         }
     }
 
-    /// Electrical outputs at a state: terminal voltage `V = Q/C^S − V_p`, the current
+    /// Electrical outputs at a state: terminal voltage `V = Q/C^S − V_p` (the imposed
+    /// one for the external port), the current
     /// into the outside circuit (through R, or into the external port), and the
     /// power delivered to it.
     pub fn outputs(&self, q: f64, q_dot: f64, v_p: f64, c_s: f64) -> CircuitOutputs {
@@ -113,7 +114,10 @@ impl Circuit {
                     leakage_power: v * v / leakage,
                 }
             }
-            Circuit::External { leakage, .. } => {
+            Circuit::External { terminal_voltage, leakage } => {
+                // The port imposes V: report it exactly (Q/C^S − V_p equals it to the
+                // Newton tolerance).
+                let v = terminal_voltage;
                 let i = -q_dot - v / leakage;
                 CircuitOutputs { voltage: v, current: i, power: v * i, leakage_power: v * v / leakage }
             }

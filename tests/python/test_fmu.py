@@ -2,7 +2,7 @@
 bit-identity with the Rust `fmi` importer, state round trip, illegal calls.
 
 These checks rely only on what any physics behind the FMU must satisfy (finite,
-deterministic, responsive outputs), not on the stand-in's numbers.
+deterministic, responsive outputs), not on particular numbers of the physics.
 """
 
 import ctypes
@@ -278,10 +278,10 @@ def test_instances_in_threads_match_serial_runs(unzipped, model, vr):
 
     def scenario(i, out):
         slave, _ = make_slave(unzipped, model, f"thread{i}")
-        initialize(slave, vr, 9.0 + 2.0 * i)
+        initialize(slave, vr, 7.0 + 1.0 * i)
         rows = []
         for k in range(300):
-            slave.setReal([vr("flow_speed")], [9.0 + 2.0 * i + 0.01 * k])
+            slave.setReal([vr("flow_speed")], [7.0 + 1.0 * i + 0.01 * k])
             slave.doStep(k * 1e-3, 1e-3)
             rows.append(slave.getReal([vr(n) for n in RECORDED]))
         slave.terminate()
