@@ -12,7 +12,7 @@
 //!
 //! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
 //! circuit) per step → outputs. Physics modules never see the C ABI; only [`fmi2`]
-//! contains `unsafe`.
+//! holds raw-pointer code (the project rule: nowhere else).
 //!
 //! The FMU: [`fmi2`] (C ABI, call-state table, entry guard) talks only to
 //! [`model::Model`], which holds parameters, inputs, clock and statistics and drives

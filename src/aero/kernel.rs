@@ -31,7 +31,7 @@
 //! count, and for any instruction set (only IEEE add/sub/mul/div/sqrt are used, and
 //! Rust never contracts them into fused multiply–adds). The hot loops run inside
 //! [`pulp::Arch::dispatch`] through `WithSimd` operations, which compiles them for
-//! AVX-512 or AVX2+FMA when the CPU has them (runtime detection, no `unsafe` here);
+//! AVX-512 or AVX2+FMA when the CPU has them (runtime detection, safe Rust only here);
 //! per target and block: 3 square roots and 1 division for 8 lanes.
 //!
 //! The wake and the whole vortex system (bound lattice + wake, for the convection)
