@@ -20,6 +20,15 @@ fn main() {
         cfg.solver.time_step = dt.parse().unwrap();
     }
     cfg.fluid.flow_speed = u;
+    if let Ok(c) = std::env::var("CORE") {
+        cfg.aero.core_radius = c.parse().unwrap();
+    }
+    if let Ok(c) = std::env::var("WCORE") {
+        cfg.aero.wake_core_radius = c.parse().unwrap();
+    }
+    if std::env::var("PRESCRIBED").is_ok() {
+        cfg.aero.free_wake = false;
+    }
     let mut h = Harvester::new(&cfg).unwrap();
 
     let dt = cfg.solver.time_step;
@@ -39,7 +48,10 @@ fn main() {
         sub += r.sub_iterations;
         newton += r.newton_iterations;
         builds += r.jacobian_builds;
-        if k % ((0.01 / dt).round() as usize).max(1) == 0 {
+        let every = std::env::var("EVERY").ok().and_then(|e| e.parse::<usize>().ok());
+        let from: f64 = std::env::var("FROM").ok().and_then(|e| e.parse().ok()).unwrap_or(f64::INFINITY);
+        let every = if h.time() >= from { every.unwrap_or(1) } else { ((0.01 / dt).round() as usize).max(1) };
+        if k % every == 0 {
             let s = h.snapshot(circuit);
             println!(
                 "t {:.4} tip {:+.5} m  V {:+.4}  lift {:+.5} N  sub {} newton {} wake {}",

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{5ed47906-206c-504b-8f5a-0d69180ca0b8}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{15fa29c3-c631-d14e-89e6-64a9c6a6dc37}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -278,54 +278,58 @@
       <Real unit="m" min="0" max="100" start="0.195"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="aero.core_radius" valueReference="804" description="vortex core radius as a fraction of the chordwise panel length" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="aero.core_radius" valueReference="804" description="vortex core radius of the lattice&apos;s own segments, as a fraction of the chordwise panel length" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 50 -->
+    <ScalarVariable name="aero.wake_core_radius" valueReference="808" description="vortex core radius of the committed wake, as a fraction of the chord" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 51 -->
     <ScalarVariable name="aero.free_wake" valueReference="805" description="convect the wake with the local velocity (false: with the free stream)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 52 -->
     <ScalarVariable name="aero.symmetric" valueReference="806" description="use the mid-span symmetry plane (exact without torsion)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 52 -->
+    <!-- index 53 -->
     <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="100000" start="400"/>
     </ScalarVariable>
-    <!-- index 53 -->
+    <!-- index 54 -->
     <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-9" max="1" start="1e-4"/>
     </ScalarVariable>
-    <!-- index 54 -->
+    <!-- index 55 -->
     <ScalarVariable name="solver.rho_inf" valueReference="901" description="spectral radius at infinity of the generalised-alpha scheme" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.9"/>
     </ScalarVariable>
-    <!-- index 55 -->
+    <!-- index 56 -->
     <ScalarVariable name="solver.newton_tolerance" valueReference="902" description="relative residual tolerance of the Newton iteration" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-8"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 57 -->
     <ScalarVariable name="solver.newton_max_iterations" valueReference="903" description="maximum Newton iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="20"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 58 -->
     <ScalarVariable name="solver.coupling_tolerance" valueReference="904" description="relative tolerance of the aero-structure sub-iterations" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-6"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 59 -->
     <ScalarVariable name="solver.coupling_max_iterations" valueReference="905" description="maximum aero-structure sub-iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="30"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 60 -->
     <ScalarVariable name="excitation.force" valueReference="1000" description="total distributed force (+z) that starts the flutter, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="-100" max="100" start="0.093"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 61 -->
     <ScalarVariable name="excitation.duration" valueReference="1001" description="duration of the starting force from t = 0, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1000000" start="0.1"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 62 -->
     <ScalarVariable name="initial.tip_deflection" valueReference="1100" description="initial static tip deflection released at rest, paper §3.1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10" max="10" start="0"/>
     </ScalarVariable>

@@ -327,9 +327,29 @@ pub struct AeroConfig {
     pub spanwise_spacing: SpanwiseSpacing,
     /// Total wake length \[m\] behind the trailing edge. Table 3: 0.13 × 1.5 m.
     pub wake_length: f64,
-    /// Vortex core radius of the Biot–Savart kernel, as a fraction [-] of the
+    /// Vortex core radius of the Biot–Savart kernel on the lattice's own segments
+    /// (bound rings and the row shed in the current step), as a fraction [-] of the
     /// chordwise panel length.
     pub core_radius: f64,
+    /// Vortex core radius of the free wake's convection, as a fraction [-] of the
+    /// chord: the core of every segment (bound, shed and wake) in the velocities
+    /// that convect the wake lines. Where vorticity induces velocity on the lattice's
+    /// collocation points (the AIC, the committed wake's normal wash, the loads) the
+    /// core is `core_radius`: the Wagner and Theodorsen validations are unchanged.
+    ///
+    /// A free vortex sheet represented by line vortices is only a convergent model
+    /// when its regularisation length is at least of the order of the element
+    /// spacing (Krasny's vortex-blob argument: a fixed physical core, refined
+    /// discretisation). With the lattice core (5 % of Δs: 0.13 mm on the paper mesh,
+    /// 0.5 mm on `coarse`) the wake at ±3 cm flutter amplitude turns chaotic within a
+    /// few cycles: the lift jumps by newtons from step to step and the coupling
+    /// stalls (measured on the coarse preset at 17 m/s: the RMS of the lift's second
+    /// difference from step to step is 18 % of the lift's RMS with 1 % of the chord
+    /// and 1.3 % with 2 %, where a clean 7 Hz sinusoid gives 0.01 %).
+    /// 2 % of the chord (2.6 mm) is of the order of the physical thickness of the
+    /// shear layer leaving the trailing edge (twice the laminar boundary-layer
+    /// thickness 5c/√Re_c ≈ 1.4 % c at Re_c ≈ 1.3e5, 15 m/s).
+    pub wake_core_radius: f64,
     /// Convect the wake at the local velocity (true, free wake) or at the free
     /// stream (false, prescribed wake).
     pub free_wake: bool,
@@ -358,6 +378,7 @@ impl AeroConfig {
             spanwise_spacing: SpanwiseSpacing::Uniform,
             wake_length: 0.13 * 1.5,
             core_radius: 0.05,
+            wake_core_radius: 0.02,
             free_wake: true,
             symmetric: true,
             max_wake_rows: 400,

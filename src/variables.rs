@@ -629,8 +629,16 @@ pub static VARIABLES: &[Variable] = &[
         "aero.core_radius",
         None,
         [0.0, 1.0],
-        "vortex core radius as a fraction of the chordwise panel length",
+        "vortex core radius of the lattice's own segments, as a fraction of the chordwise panel length",
         aero.core_radius
+    ),
+    real!(
+        808,
+        "aero.wake_core_radius",
+        None,
+        [0.0, 1.0],
+        "vortex core radius of the committed wake, as a fraction of the chord",
+        aero.wake_core_radius
     ),
     boolean!(
         805,

@@ -139,9 +139,19 @@ impl Segments {
 
     /// Appends the segment A → B of circulation Γ (right-handed about A → B).
     pub fn push(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64) {
+        self.push_rc2(a, b, gamma, self.rc2);
+    }
+
+    /// [`Segments::push`] with its own core radius `core_radius` \[m\] (instead of
+    /// the set's).
+    pub fn push_with_core(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64, core_radius: f64) {
+        self.push_rc2(a, b, gamma, core_radius * core_radius);
+    }
+
+    fn push_rc2(&mut self, a: [f64; 3], b: [f64; 3], gamma: f64, rc2: f64) {
         let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let l2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let c = l2 * self.rc2;
+        let c = l2 * rc2;
         let l = self.len % LANES;
         if l == 0 {
             self.blocks.push(Block::padding());
@@ -398,18 +408,19 @@ pub struct Sheet {
 
 impl Sheet {
     /// The sheet of ring strengths `gamma` (rows × (c − 1), row r between lines r and
-    /// r+1) on `lines` (rows + 1 lines of `c` points, row-major), core radius `rc` \[m\].
-    pub fn from_rings(lines: &[[f64; 3]], c: usize, gamma: &[f64], rc: f64) -> Self {
+    /// r+1) on `lines` (rows + 1 lines of `c` points, row-major), with core radius
+    /// `rc(r)` \[m\] for the spanwise segments on line r and the streamwise segments
+    /// of row r (line r → r + 1).
+    pub fn from_rings(lines: &[[f64; 3]], c: usize, gamma: &[f64], rc: impl Fn(usize) -> f64) -> Self {
         let nl = lines.len() / c;
         let n = c - 1;
         assert!(nl >= 1 && lines.len() == nl * c && gamma.len() == (nl - 1) * n, "aero::kernel: sheet shape");
         let nb = c.div_ceil(LANES);
-        let rc2 = rc * rc;
         let pt = |r: usize, j: usize| -> [f64; 3] {
             if j < c { lines[r * c + j] } else { [1e6 + j as f64, 1e6, 0.0] }
         };
         let g = |r: usize, j: usize| if r + 1 < nl && j < n { gamma[r * n + j] } else { 0.0 };
-        let seg = |a: [f64; 3], b: [f64; 3], strength: f64, blk: &mut SegBlock, l: usize| {
+        let seg = |a: [f64; 3], b: [f64; 3], strength: f64, rc2: f64, blk: &mut SegBlock, l: usize| {
             let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
             let k = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * rc2;
             blk.dx[l] = d[0];
@@ -427,6 +438,7 @@ impl Sheet {
         };
         let mut sh = Sheet { nl, nb, len: nl * n + (nl - 1) * c, ..Default::default() };
         for r in 0..nl {
+            let rc2 = rc(r) * rc(r);
             for b in 0..nb {
                 let mut p = PtBlock { x: [0.0; LANES], y: [0.0; LANES], z: [0.0; LANES] };
                 let mut sp = empty.clone();
@@ -438,20 +450,21 @@ impl Sheet {
                     p.z[l] = a[2];
                     let up = if r > 0 { g(r - 1, j) } else { 0.0 };
                     let strength = if j < n { g(r, j) - up } else { 0.0 };
-                    seg(a, pt(r, j + 1), strength, &mut sp, l);
+                    seg(a, pt(r, j + 1), strength, rc2, &mut sp, l);
                 }
                 sh.points.push(p);
                 sh.span.push(sp);
             }
         }
         for r in 0..nl - 1 {
+            let rc2 = rc(r) * rc(r);
             for b in 0..nb {
                 let mut st = empty.clone();
                 for l in 0..LANES {
                     let j = b * LANES + l;
                     let strength =
                         if j < c { (if j > 0 { g(r, j - 1) } else { 0.0 }) - g(r, j) } else { 0.0 };
-                    seg(pt(r, j), pt(r + 1, j), strength, &mut st, l);
+                    seg(pt(r, j), pt(r + 1, j), strength, rc2, &mut st, l);
                 }
                 sh.stream.push(st);
             }
@@ -734,7 +747,7 @@ mod tests {
         }
         let g: Vec<f64> = (0..(nl - 1) * (c - 1)).map(|i| 0.3 + (i as f64 * 0.7).cos()).collect();
         let rc = 1e-4;
-        let sheet = Sheet::from_rings(&lines, c, &g, rc);
+        let sheet = Sheet::from_rings(&lines, c, &g, |_| rc);
         let mut segs = Segments::new(rc);
         crate::aero::wake::push_sheet(&mut segs, &lines, &g, c - 1, None);
         let mut t: Vec<[f64; 3]> = (0..37).map(|i| [0.0013 * i as f64, 0.0011 * i as f64, 0.0005]).collect();

@@ -36,6 +36,7 @@ pub struct Lattice {
     stations: Vec<f64>,
     uniform: bool,
     core_radius: f64,
+    wake_core_radius: f64,
 }
 
 impl Lattice {
@@ -51,6 +52,9 @@ impl Lattice {
         }
         if !(aero.core_radius >= 0.0 && aero.core_radius.is_finite()) {
             return Err(AeroError::Config(format!("core_radius {} must be ≥ 0", aero.core_radius)));
+        }
+        if !(aero.wake_core_radius >= 0.0 && aero.wake_core_radius.is_finite()) {
+            return Err(AeroError::Config(format!("wake_core_radius {} must be ≥ 0", aero.wake_core_radius)));
         }
         let ds = chord / m as f64;
         // Spanwise corners, exactly antisymmetric: y_j = −y_{N−j}.
@@ -83,6 +87,7 @@ impl Lattice {
             stations,
             uniform: aero.spanwise_spacing == SpanwiseSpacing::Uniform,
             core_radius: aero.core_radius * ds,
+            wake_core_radius: aero.wake_core_radius * chord,
         })
     }
 
@@ -114,6 +119,12 @@ impl Lattice {
     /// Absolute vortex core radius r_c \[m\] = `core_radius` × Δs.
     pub fn core_radius(&self) -> f64 {
         self.core_radius
+    }
+
+    /// Absolute vortex core radius of the committed wake \[m\] =
+    /// `wake_core_radius` × c.
+    pub fn wake_core_radius(&self) -> f64 {
+        self.wake_core_radius
     }
 
     /// True for uniform spanwise spacing (the AIC is then block-Toeplitz in the span).

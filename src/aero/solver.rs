@@ -348,7 +348,7 @@ impl Uvlm {
             if !frozen {
                 w.w_committed.resize(size, [0.0; 3]);
                 if committed_rows > 0 {
-                    let sheet = kernel::Sheet::from_rings(&w.wake_lines, c, &self.state.wake_gamma, rc);
+                    let sheet = kernel::Sheet::from_rings(&w.wake_lines, c, &self.state.wake_gamma, |_| rc);
                     kernel::sheet_velocities(&sheet, &w.targets, &mut w.w_committed);
                     w.counts.evaluate += (size * sheet.len()) as u64;
                 } else {
@@ -527,7 +527,11 @@ impl Uvlm {
             let mut rings = Vec::with_capacity(gm.len() + wg.len());
             rings.extend_from_slice(gm);
             rings.extend_from_slice(&wg);
-            let sheet = kernel::Sheet::from_rings(&sheet_lines, c, &rings, self.lattice.core_radius());
+            // The velocities that convect the wake are regularised by the wake core
+            // on every segment, bound ones included (the newest wake lines pass
+            // within a fraction of Δs of the lattice's trailing segments).
+            let rw = self.lattice.core_radius().max(self.lattice.wake_core_radius());
+            let sheet = kernel::Sheet::from_rings(&sheet_lines, c, &rings, |_| rw);
             // Targets: the modelled half (corners j ≥ ⌈N/2⌉) of the trailing edge and
             // of each wake line, or all corners.
             let jc = if lay.j0 > 0 { n.div_ceil(2) } else { 0 };

@@ -59,6 +59,9 @@ pub enum HarvesterError {
         iterations: usize,
         /// Last relative load change.
         change: f64,
+        /// Tip displacement at the start of the step, as a fraction of the beam
+        /// length [-].
+        tip_ratio: f64,
     },
 }
 
@@ -68,11 +71,23 @@ impl std::fmt::Display for HarvesterError {
             HarvesterError::Config(s) => write!(f, "invalid configuration: {s}"),
             HarvesterError::Structure(s) => write!(f, "structural solver failed: {s}"),
             HarvesterError::Aero(s) => write!(f, "vortex lattice failed: {s}"),
-            HarvesterError::Coupling { iterations, change } => write!(
-                f,
-                "aero-structure coupling did not converge in {iterations} sub-iterations (last relative change \
-                 {change:.3e}); reduce solver.time_step or raise solver.coupling_max_iterations"
-            ),
+            HarvesterError::Coupling { iterations, change, tip_ratio } => {
+                write!(
+                    f,
+                    "aero-structure coupling did not converge in {iterations} sub-iterations (last relative \
+                     change {change:.3e}) at a tip displacement of {:.0} % of the beam length",
+                    100.0 * tip_ratio
+                )?;
+                if tip_ratio.abs() > 0.35 {
+                    write!(
+                        f,
+                        "; at such amplitudes the plate sweeps through its own near wake, which the vortex \
+                         lattice cannot follow: lower the flow speed"
+                    )
+                } else {
+                    write!(f, "; reduce solver.time_step or raise solver.coupling_max_iterations")
+                }
+            }
         }
     }
 }
@@ -465,9 +480,11 @@ impl Harvester {
                 break Ok((trial, f_eval, lift));
             }
             if report.sub_iterations >= max_iter {
+                let len = self.beam.length();
                 break Err(HarvesterError::Coupling {
                     iterations: report.sub_iterations,
                     change: last_change,
+                    tip_ratio: self.beam.position(&self.state.structure.q, len)[1] / len,
                 });
             }
             // Rebuild the Jacobian when it is stale, or (once per step) at the current

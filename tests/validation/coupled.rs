@@ -137,3 +137,40 @@ fn electromechanical_energy_balance() {
         "coupled::system: energy imbalance {imbalance:.3e} J vs Joule heat {heat:.3e} J"
     );
 }
+
+/// Regression (large-amplitude free-wake chaos): the coarse preset at 17 m/s flutters
+/// to ±3.5 cm at the tip within 0.2 s. With the lattice's 0.05 Δs core in the wake's
+/// convection the free wake turned chaotic at that amplitude: the lift's step-to-step
+/// second difference reached 2.8× the lift's RMS and the coupling stalled at
+/// t = 0.378 s (`aero.wake_core_radius`). Reference: a smooth limit cycle at ~7 Hz,
+/// whose second difference over Δt = 2e-4 s is ~(ωΔt)² ≈ 1e-4 of its amplitude.
+/// Tolerance: the run reaches 0.45 s and the roughness stays below 5 % of the lift's
+/// RMS (measured 1.3 %). Suspect `aero::solver` (commit: wake convection) or
+/// `coupled::harvester` on failure.
+#[test]
+fn regression_free_wake_large_amplitude_limit_cycle_runs_through() {
+    let mut cfg = flutter_harvester::presets::preset("coarse").unwrap();
+    cfg.fluid.flow_speed = 17.0;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: 17.0, circuit };
+    let dt = cfg.solver.time_step;
+    let (mut lift, mut tip_max) = (Vec::new(), 0.0f64);
+    for k in 0..(0.45 / dt).round() as usize {
+        h.step(&inputs, dt).unwrap_or_else(|e| panic!("coupled::harvester / aero::solver: step {k}: {e}"));
+        let s = h.snapshot(circuit);
+        if s.time >= 0.3 {
+            lift.push(s.lift);
+            tip_max = tip_max.max(s.tip_displacement.abs());
+        }
+    }
+    let rms = |a: &[f64]| (a.iter().map(|x| x * x).sum::<f64>() / a.len() as f64).sqrt();
+    let d2: Vec<f64> = lift.windows(3).map(|w| w[2] - 2.0 * w[1] + w[0]).collect();
+    let rough = rms(&d2) / rms(&lift);
+    println!("large amplitude: max |tip| {tip_max:.4} m over 0.3–0.45 s, lift roughness {rough:.4}");
+    assert!(
+        tip_max > 0.02,
+        "coupled::harvester: expected a large limit cycle at 17 m/s, max |tip| {tip_max}"
+    );
+    assert!(rough < 0.05, "aero::solver (wake convection): lift roughness {rough} ≥ 5 % of its RMS");
+}
