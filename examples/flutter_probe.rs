@@ -23,6 +23,9 @@ fn main() {
     if let Ok(c) = std::env::var("CORE") {
         cfg.aero.core_radius = c.parse().unwrap();
     }
+    if let Ok(e) = std::env::var("ELEM") {
+        cfg.beam.elements = e.parse().unwrap();
+    }
     if let Ok(c) = std::env::var("WCORE") {
         cfg.aero.wake_core_radius = c.parse().unwrap();
     }
@@ -37,6 +40,10 @@ fn main() {
     let steps = (t_end / dt).round() as usize;
     let t0 = std::time::Instant::now();
     let (mut sub, mut newton, mut builds) = (0, 0, 0);
+    let win: f64 = std::env::var("WIN").ok().and_then(|e| e.parse().ok()).unwrap_or(0.25);
+    let mut m_tip = flutter_harvester::coupled::monitor::WindowMonitor::new(win);
+    let mut m_v = flutter_harvester::coupled::monitor::WindowMonitor::new(win);
+    let mut m_p = flutter_harvester::coupled::monitor::WindowMonitor::new(win);
     for k in 0..steps {
         let r = match h.step(&inputs, dt) {
             Ok(r) => r,
@@ -48,6 +55,12 @@ fn main() {
         sub += r.sub_iterations;
         newton += r.newton_iterations;
         builds += r.jacobian_builds;
+        {
+            let s = h.snapshot(circuit);
+            m_tip.push(s.time, s.tip_displacement);
+            m_v.push(s.time, s.circuit.voltage);
+            m_p.push(s.time, s.circuit.power);
+        }
         let every = std::env::var("EVERY").ok().and_then(|e| e.parse::<usize>().ok());
         let from: f64 = std::env::var("FROM").ok().and_then(|e| e.parse().ok()).unwrap_or(f64::INFINITY);
         let every = if h.time() >= from { every.unwrap_or(1) } else { ((0.01 / dt).round() as usize).max(1) };
@@ -73,4 +86,12 @@ fn main() {
         newton as f64 / steps as f64
     );
     println!("Jacobian builds: {builds}");
+    println!(
+        "LCO U {u} t {:.4}: f {:.4} Hz  rms tip {:.5} m  rms V {:.4} V  mean P {:.4e} W (last {win} s)",
+        h.time(),
+        m_tip.frequency(),
+        m_tip.rms(),
+        m_v.rms(),
+        m_p.mean()
+    );
 }
