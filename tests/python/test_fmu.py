@@ -108,6 +108,57 @@ def test_simulate_fmu_with_inputs_changing_mid_run(fmu_path):
     assert np.all(np.diff(ramp["harvested_energy"]) >= -1e-18), "harvested energy never decreases into R"
 
 
+def test_flow_speed_ramp_through_the_onset_and_a_load_step_give_the_expected_physics(fmu_path):
+    """Coarse preset (flutter onset between 11 and 13 m/s, measured with examples/flutter_probe):
+    8 m/s while the start-up force (0-0.1 s) excites the plate, a ramp to 18 m/s over
+    [0.5, 0.6] s, then R = 1 MOhm -> 10 kOhm at 1.2 s.
+
+    Expected, and checked:
+    - below the onset the excited motion decays (tip amplitude over 0.35-0.5 s below a
+      fifth of that over 0-0.15 s);
+    - above it a limit cycle (RMS tip displacement over 0.9-1.2 s above 1 cm) whose
+      `frequency` output agrees with the zero crossings of the recorded tip within 2 %;
+    - the load step scales the voltage per unit tip motion by |Z(10 kOhm)| / |Z(1 MOhm)|,
+      Z = (R || r) / (1 + j w (R || r) C^S) (the patch as a current source, Eqs. 10-13),
+      within 3 % (measured 0.2 %; the motion changes a little with the electrical damping).
+    A failure points at src/coupled (onset, limit cycle) or src/piezo/circuit.rs (load step).
+    """
+    dtype = [("time", np.float64), ("flow_speed", np.float64), ("load_resistance", np.float64)]
+    rows = [(0.0, 8.0, 1e6), (0.5, 8.0, 1e6), (0.6, 18.0, 1e6), (1.2, 18.0, 1e6), (1.2, 18.0, 1e4), (1.5, 18.0, 1e4)]
+    res = simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values={"preset": "coarse"},
+                       input=np.array(rows, dtype=dtype), stop_time=1.5, step_size=1e-3, output_interval=1e-3,
+                       output=OUTPUTS + ["flow_speed", "load_resistance"])
+    for name in OUTPUTS:
+        assert np.all(np.isfinite(res[name])), name
+    t, tip, v = res["time"], res["tip_displacement"], res["voltage"]
+    window = lambda a, b: (t > a) & (t <= b)
+    excited = np.abs(tip[window(0.0, 0.15)]).max()
+    decayed = np.abs(tip[window(0.35, 0.5)]).max()
+    assert decayed < 0.2 * excited, f"src/coupled: no decay below the onset ({decayed:.3e} vs {excited:.3e} m)"
+    lco = window(0.9, 1.2)
+    rms_tip = np.sqrt(np.mean(tip[lco] ** 2))
+    assert rms_tip > 0.01, f"src/coupled: no limit cycle at 18 m/s (RMS tip {rms_tip:.3e} m)"
+    x = tip[lco] - tip[lco].mean()
+    up = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0))
+    tl = t[lco]
+    crossing = [tl[i] - x[i] * (tl[i + 1] - tl[i]) / (x[i + 1] - x[i]) for i in up]
+    f_tip = (len(crossing) - 1) / (crossing[-1] - crossing[0])
+    f_out = res["frequency"][np.searchsorted(t, 1.2)]
+    assert abs(f_out / f_tip - 1) < 0.02, f"src/model (frequency output): {f_out:.3f} Hz vs tip {f_tip:.3f} Hz"
+    # the load step: voltage per tip motion scales with |Z|
+    after = window(1.35, 1.5)
+    ratio = (np.sqrt(np.mean(v[after] ** 2)) / np.sqrt(np.mean(tip[after] ** 2))) / (
+        np.sqrt(np.mean(v[lco] ** 2)) / rms_tip)
+    r_int = 400e6
+    c_s = 0.829e-9  # C^S of the paper patch (N C_i, Eq. 11; tests/validation and README)
+    w = 2 * np.pi * f_tip
+    z = lambda r: abs((r * r_int / (r + r_int)) / (1 + 1j * w * (r * r_int / (r + r_int)) * c_s))
+    expected = z(1e4) / z(1e6)
+    assert abs(ratio / expected - 1) < 0.03, f"src/piezo/circuit.rs: V/tip ratio {ratio:.4e} vs |Z| ratio {expected:.4e}"
+    print(f"onset ramp: decay {decayed / excited:.3f}, RMS tip {rms_tip * 1e3:.2f} mm at 18 m/s, "
+          f"f {f_tip:.3f} Hz (output {f_out:.3f}), load-step ratio {ratio:.4e} vs |Z| {expected:.4e}")
+
+
 def make_slave(unzipped, model, name="fmpy", logging_on=False):
     """An FMU2Slave with a logger that records (status, category, message)."""
     log = []
