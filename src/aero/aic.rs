@@ -26,8 +26,6 @@
 //!   A_half[t][(k, j)] = A[t][(k, j)] + A[t][(k, N−1−j)] (once for the middle ring of
 //!   an odd N).
 
-use rayon::prelude::*;
-
 use super::kernel::{self, Segments};
 
 /// Which panels are unknowns / targets.
@@ -103,7 +101,7 @@ impl BoundInfluence {
         // d = i − j ∈ [−(N−1), N−1]) and C_k(d) (streamwise, d = i − corner ∈ [−N, N−1]);
         // ring (k, d) = S_k(d) − S_{k+1}(d) + C_k(d−1) − C_k(d) (no S_{k+1} for k = M−1).
         ring.resize(m * m * ws, 0.0);
-        ring.par_chunks_mut(m * ws).enumerate().for_each(|(l, out)| {
+        kernel::chunks_for_each(&mut ring, m * ws, m * wc * 2 * m, |l, out| {
             let nrm = [normal[l][0], 0.0, normal[l][1]];
             let mut row = vec![0.0; 2 * m];
             let mut ts = vec![0.0; m * ws];
@@ -149,7 +147,7 @@ impl BoundInfluence {
         }
         let width = segs.len();
         let mut rows = vec![0.0; targets.len() * width];
-        rows.par_chunks_mut(width).enumerate().for_each(|(t, row)| {
+        kernel::chunks_for_each(&mut rows, width, targets.len() * width, |t, row| {
             kernel::unit_normal_influences(&segs, targets[t], normals[t], row);
         });
         BoundInfluence::Direct { rows, width }
@@ -172,7 +170,7 @@ pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &m
         BoundInfluence::Toeplitz { ring } => ring,
         BoundInfluence::Direct { rows, width } => {
             let mut r = vec![0.0; size * m * n];
-            r.par_chunks_mut(m * n).enumerate().for_each(|(t, rr)| {
+            kernel::chunks_for_each(&mut r, m * n, size * m * n, |t, rr| {
                 let row = &rows[t * width..(t + 1) * width];
                 let s = |k: usize, j: usize| row[k * n + j];
                 let c = |k: usize, j: usize| row[m * n + k * (n + 1) + j];
@@ -195,7 +193,7 @@ pub(crate) fn assemble(lay: &Layout, bound: &BoundInfluence, shed: &[f64], a: &m
     let j0 = lay.j0;
     a.resize(size * size, 0.0);
     // Column-major (faer's layout): column u = ring (k, j) and its mirror.
-    a.par_chunks_mut(size).enumerate().for_each(|(u, col)| {
+    kernel::chunks_for_each(a, size, size * size, |u, col| {
         let (k, j) = lay.kj(u);
         let jm = lay.mirror(j);
         let both = symmetric && jm != j;

@@ -267,6 +267,31 @@ fn reduce(v: &[f64; LANES]) -> f64 {
 /// to amortise scheduling).
 const CHUNK: usize = 8;
 
+/// Work (kernel evaluations, or comparable inner-loop iterations) below which a loop
+/// runs on the calling thread. Handing a loop to the rayon pool from outside it
+/// blocks the caller on a latch: two context switches and a futex wake-up, tens of
+/// µs, which on the coarse lattices (a few thousand evaluations per loop) cost more
+/// than the loop (measured with perf on the `coarse` preset: 30 % of the step in
+/// scheduling and futex calls with one rayon thread). Each chunk's arithmetic is the
+/// same either way, so the results are bit-identical.
+pub(crate) const SERIAL_WORK: usize = 50_000;
+
+/// `f(i, chunk_i)` over the `chunk`-sized pieces of `out`: on the rayon pool when
+/// `work` ≥ [`SERIAL_WORK`] and the pool has more than one thread, else in order on
+/// the calling thread.
+pub(crate) fn chunks_for_each<T: Send>(
+    out: &mut [T],
+    chunk: usize,
+    work: usize,
+    f: impl Fn(usize, &mut [T]) + Sync + Send,
+) {
+    if work < SERIAL_WORK || rayon::current_num_threads() == 1 {
+        out.chunks_mut(chunk).enumerate().for_each(|(i, c)| f(i, c));
+    } else {
+        out.par_chunks_mut(chunk).enumerate().for_each(|(i, c)| f(i, c));
+    }
+}
+
 /// Velocities induced by `segs` at every point of `targets`, written to `out`
 /// (overwritten). Parallel over targets (rayon, current pool); bit-identical for any
 /// thread count.
@@ -276,7 +301,8 @@ pub fn induced_velocities(segs: &Segments, targets: &[[f64; 3]], out: &mut [[f64
         out.iter_mut().for_each(|o| *o = [0.0; 3]);
         return;
     }
-    out.par_chunks_mut(CHUNK).zip(targets.par_chunks(CHUNK)).for_each(|(o, t)| {
+    chunks_for_each(out, CHUNK, targets.len() * segs.len(), |i, o| {
+        let t = &targets[i * CHUNK..i * CHUNK + o.len()];
         pulp::Arch::new().dispatch(Sum { segs, targets: t, out: o });
     });
 }
@@ -487,7 +513,8 @@ impl Sheet {
 /// targets; bit-identical for any thread count and instruction set.
 pub fn sheet_velocities(sheet: &Sheet, targets: &[[f64; 3]], out: &mut [[f64; 3]]) {
     assert_eq!(targets.len(), out.len(), "aero::kernel: targets/out length mismatch");
-    out.par_chunks_mut(CHUNK).zip(targets.par_chunks(CHUNK)).for_each(|(o, t)| {
+    chunks_for_each(out, CHUNK, targets.len() * sheet.len(), |i, o| {
+        let t = &targets[i * CHUNK..i * CHUNK + o.len()];
         pulp::Arch::new().dispatch(SheetSum { sheet, targets: t, out: o });
     });
 }

@@ -317,12 +317,10 @@ impl Uvlm {
             }
             w.shed_unit.resize(size * sw, [0.0; 3]);
             {
-                use rayon::prelude::*;
                 let targets = &w.targets;
-                w.shed_unit
-                    .par_chunks_mut(sw)
-                    .enumerate()
-                    .for_each(|(t, row)| kernel::unit_velocities(&shed, targets[t], row));
+                kernel::chunks_for_each(&mut w.shed_unit, sw, size * sw, |t, row| {
+                    kernel::unit_velocities(&shed, targets[t], row)
+                });
             }
             w.counts.evaluate += (size * sw) as u64;
             w.shed_n.clear();
