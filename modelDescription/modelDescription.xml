@@ -142,7 +142,7 @@
       <Real/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="preset" valueReference="100" description="base configuration (paper, free_vibration, coarse); parameters set explicitly apply on top, in any order" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="preset" valueReference="100" description="base configuration (paper, free_vibration, coarse, fast); parameters set explicitly apply on top, in any order" causality="parameter" variability="fixed" initial="exact">
       <String start="paper"/>
     </ScalarVariable>
     <!-- index 16 -->

@@ -18,6 +18,10 @@ pub const PRESETS: &[(&str, &str)] = &[
         "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection in still air, no starting force",
     ),
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
+    (
+        "fast",
+        "the paper's harvester with 26 x 14 panels and a 2e-4 s step: limit cycle within 2 % of `paper`, ~5x cheaper",
+    ),
 ];
 
 /// The configuration of the preset `name`, or `None` for an unknown name.
@@ -34,6 +38,19 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             c.beam.elements = 6;
             c.aero.panels_chordwise = 12;
             c.aero.panels_spanwise = 4;
+            c.solver.time_step = 2.0e-4;
+        }
+        "fast" => {
+            // Chosen by the convergence study in README ("The fast preset"): at
+            // 17 m/s its limit cycle is within 0.5 % (frequency), 0.5 % (RMS tip)
+            // and 1.9 % (RMS voltage) of `paper`. The spanwise count is what the
+            // voltage needs (16 × 8 panels: +19 %); a 4e-4 s step is as accurate at
+            // 17 m/s but loses the structural Newton at 25 m/s (t = 0.38 s; 2e-4 s
+            // ran 0.6 s there), 8e-4 s already at 17 m/s. It does not reach real time on one core (≈ 30 s of
+            // CPU per simulated second here); no mesh measured that does stays
+            // within 5 % (12 × 4 panels, 6 elements, 4e-4 s: ≈ 1 s per second,
+            // RMS voltage +25 %).
+            c.aero.panels_chordwise = 26;
             c.solver.time_step = 2.0e-4;
         }
         _ => return None,

@@ -373,7 +373,7 @@ pub static VARIABLES: &[Variable] = &[
         unit: None,
         min: None,
         max: None,
-        description: "base configuration (paper, free_vibration, coarse); parameters set explicitly apply on top, in any order",
+        description: "base configuration (paper, free_vibration, coarse, fast); parameters set explicitly apply on top, in any order",
         access: Access::Preset,
     },
     Variable {
