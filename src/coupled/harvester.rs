@@ -42,7 +42,7 @@ use crate::config::HarvesterConfig;
 use crate::piezo::circuit::{Circuit, CircuitOutputs};
 use crate::piezo::patch::Patch;
 
-use super::system::{HarvesterSystem, VOLT};
+use super::system::{HarvesterSystem, HeldBeam, VOLT};
 
 /// Why the harvester cannot be built or cannot go on.
 #[derive(Clone, Debug, PartialEq)]
@@ -344,7 +344,9 @@ impl Harvester {
         Circuit::Resistive { load, leakage: self.config.circuit.internal_resistance }
     }
 
-    fn system<'a>(&'a self, circuit: Circuit) -> HarvesterSystem<'a> {
+    /// The monolithic beam + charge system with the circuit `circuit` and the
+    /// current aerodynamic load (what a step integrates, for analysis and tests).
+    pub fn system(&self, circuit: Circuit) -> HarvesterSystem<'_> {
         HarvesterSystem {
             beam: &self.beam,
             patch: self.patch.as_ref(),
@@ -689,6 +691,13 @@ impl Harvester {
             lift: self.state.lift,
             piezo_strain_max: strain,
         }
+    }
+
+    /// The charge row alone with the beam held in its current shape ([`HeldBeam`]);
+    /// `None` without a patch.
+    pub fn held_beam(&self, circuit: Circuit) -> Option<HeldBeam<'_>> {
+        self.patch.as_ref()?;
+        Some(HeldBeam { system: self.system(circuit), e: &self.state.structure.q[..self.beam.dim()] })
     }
 
     /// Electromechanical energy of the patch, Q²/(2C^S) − Q V_p \[J\] (0 without one).

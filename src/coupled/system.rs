@@ -21,7 +21,7 @@
 //! [`super::harvester`]).
 
 use crate::beam::dynamics::{SecondOrderSystem, TangentCoefficients};
-use crate::beam::linalg::{BorderedBandMatrix, MatrixAdd};
+use crate::beam::linalg::{BorderedBandMatrix, DenseMatrix, MatrixAdd};
 use crate::beam::model::BeamModel;
 use crate::piezo::circuit::{Circuit, parallel_conductance};
 use crate::piezo::patch::Patch;
@@ -167,6 +167,67 @@ impl HarvesterSystem<'_> {
             }
             Circuit::External { .. } => (fs, 0.0, -fs / VOLT),
         }
+    }
+}
+
+/// The charge row of a [`HarvesterSystem`] alone, with the beam held at fixed
+/// coordinates `e` (a clamp that absorbs the electric force Q ∂V_p/∂e): the patch +
+/// circuit as a one-unknown system for the same generalised-α integrator, with the
+/// same residual, scaling and derivatives as the coupled system's charge row.
+///
+/// With V_p(e) constant the resistive row is the RC decay of the terminal voltage
+/// V = Q/C^S − V_p through R ∥ r: V̇ = −V/τ, τ = C^S R r/(R + r) (see
+/// [`crate::piezo::circuit`]). The unknown is ξ = Q/(C^S · 1 V), as in the coupled
+/// system.
+pub struct HeldBeam<'a> {
+    /// The coupled system whose charge row is integrated (needs a patch).
+    pub system: HarvesterSystem<'a>,
+    /// The held beam coordinates (free coordinates).
+    pub e: &'a [f64],
+}
+
+impl HeldBeam<'_> {
+    /// V_p(e) \[V\] of the held shape.
+    pub fn induced_voltage(&self) -> f64 {
+        self.system.patch.map_or(0.0, |p| p.voltage(self.system.beam, self.e))
+    }
+}
+
+impl SecondOrderSystem for HeldBeam<'_> {
+    type Matrix = DenseMatrix;
+
+    fn dim(&self) -> usize {
+        1
+    }
+
+    fn new_matrix(&self) -> DenseMatrix {
+        DenseMatrix::zeros(1)
+    }
+
+    fn mass_times(&self, _a: &[f64], out: &mut [f64]) {
+        out[0] = 0.0;
+    }
+
+    fn forces(
+        &self,
+        _t: f64,
+        q: &[f64],
+        v: &[f64],
+        f_int: &mut [f64],
+        f_ext: &mut [f64],
+        tangent: Option<(TangentCoefficients, &mut DenseMatrix)>,
+    ) {
+        let patch = self.system.patch.expect("coupled::system: HeldBeam needs a patch");
+        f_int[0] = self.system.charge_row(patch, q[0], v[0], self.induced_voltage());
+        f_ext[0] = 0.0;
+        if let Some((c, m)) = tangent {
+            let (dg_dxi, dg_dxidot, _) = self.system.charge_row_derivatives(patch);
+            m.add(0, 0, c.stiffness * dg_dxi + c.damping * dg_dxidot);
+        }
+    }
+
+    fn force_floor(&self) -> f64 {
+        self.system.force_floor()
     }
 }
 

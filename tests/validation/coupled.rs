@@ -2,9 +2,11 @@
 
 use flutter_harvester::HarvesterConfig;
 use flutter_harvester::beam::damping::modes_of;
+use flutter_harvester::beam::dynamics::{GeneralizedAlpha, SecondOrderSystem, State, Workspace};
 use flutter_harvester::coupled::harvester::{Harvester, StepInputs};
 use flutter_harvester::coupled::monitor::WindowMonitor;
-use flutter_harvester::piezo::circuit::Circuit;
+use flutter_harvester::piezo::circuit::{Circuit, parallel_conductance};
+use flutter_harvester::presets::preset;
 
 /// The paper's harvester in vacuum, undamped, released from a small tip deflection.
 fn free_vibration_config() -> HarvesterConfig {
@@ -173,4 +175,424 @@ fn regression_free_wake_large_amplitude_limit_cycle_runs_through() {
         "coupled::harvester: expected a large limit cycle at 17 m/s, max |tip| {tip_max}"
     );
     assert!(rough < 0.05, "aero::solver (wake convection): lift roughness {rough} ≥ 5 % of its RMS");
+}
+
+/// Power balance of the patch and circuit over one flutter limit cycle, discrete and
+/// exact (paper Eqs. 3, 12 and 13 in Kirchhoff's form, `piezo::circuit`).
+///
+/// Continuous identity: with U_el(e, Q) = Q²/(2C^S) − Q V_p(e) (Eq. 7 integrated with
+/// D_z constant per element and the charges shared, Eqs. 10–12; `piezo::patch`),
+/// F_elec = Q ∂V_p/∂e and Q̇ = −G V (G = 1/R + 1/r, V = Q/C^S − V_p),
+/// −F_elec·ė = dU_el/dt + G V²: the power the beam gives up to the electric force is
+/// stored in U_el or dissipated in R and r.
+///
+/// Discrete identity, for ρ∞ = 1 (α_m = α_f = γ = ½, β = ¼). Then Newmark gives
+/// Δq = h (q̇ₙ + q̇ₙ₊₁)/2 and every force is evaluated at the midpoint state
+/// q_m = (qₙ + qₙ₊₁)/2, q̇_m = Δq/h: the implicit midpoint rule. The charge row at the
+/// midpoint is ΔQ = −h G V_m, V_m = Q_m/C^S − V_p(e_m). Exactly,
+/// ΔU_el = ΔQ V̄ − Q_m ΔV_p with V̄ = (Vₙ + Vₙ₊₁)/2 (a discrete product rule), and
+/// ΔV_p = ∂V_p/∂e(e_m)·Δe exactly because the paper's curvature κ = nᵀr_xx is
+/// quadratic in e (the midpoint rule is exact for quadratic functions). Hence, per
+/// step and summed over a cycle,
+///
+/// −F_elec(q_m)·Δe = ΔU_el + h G V_m V̄,
+///
+/// to round-off and the Newton tolerance of the charge row. With ρ∞ < 1 the forces
+/// sit at q_{n+1−α_f} while Δq/h is not the velocity there, and the identity holds
+/// only to O(h²): hence `solver.rho_inf = 1` here (with the default ρ∞ = 0.9 the
+/// same midpoint sums are off by 1.1e-6 of the dissipation). F_elec is read from the system's
+/// own beam rows (its internal force with the charge minus that with zero charge),
+/// so a wrong sign or scale of the coupling force breaks the identity by 2×.
+///
+/// Case: `coarse` preset, 17 m/s, R = 1 MΩ ∥ r = 400 MΩ, 0.5 s of settling, then one
+/// cycle between upward zero crossings of the tip (a ±4.2 cm limit cycle at 27 Hz,
+/// 185 steps). Tolerance 1e-6 of the cycle's dissipation (measured 3.6e-15). Suspect `coupled::system` (charge row, F_elec) or the integrator's
+/// midpoint evaluation (`beam::dynamics`) on failure.
+#[test]
+fn power_balance_over_a_flutter_cycle() {
+    let mut cfg = preset("coarse").unwrap();
+    cfg.fluid.flow_speed = 17.0;
+    cfg.solver.rho_inf = 1.0;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: 17.0, circuit };
+    let dt = cfg.solver.time_step;
+    let n = h.beam().dim();
+    let g = parallel_conductance(cfg.circuit.load_resistance, cfg.circuit.internal_resistance);
+    let step = |h: &mut Harvester| {
+        let r =
+            h.step(&inputs, dt).unwrap_or_else(|e| panic!("coupled::harvester: step at {}: {e}", h.time()));
+        assert_eq!(
+            r.halvings, 0,
+            "coupled::harvester: a halved step breaks the one-step midpoint decomposition"
+        );
+    };
+    while h.time() < 0.5 {
+        step(&mut h);
+    }
+    // Up to the first upward zero crossing of the tip.
+    let tip = |h: &Harvester| h.snapshot(circuit).tip_displacement;
+    loop {
+        let before = tip(&h);
+        step(&mut h);
+        if before < 0.0 && tip(&h) >= 0.0 {
+            break;
+        }
+    }
+    let (t0, u0) = (h.time(), h.electric_energy());
+    let (mut work, mut heat, mut steps) = (0.0, 0.0, 0usize);
+    loop {
+        let s0 = h.state().structure.clone();
+        let v0 = h.snapshot(circuit).circuit.voltage;
+        let before = tip(&h);
+        step(&mut h);
+        let s1 = h.state().structure.clone();
+        let v1 = h.snapshot(circuit).circuit.voltage;
+        let qm: Vec<f64> = s0.q.iter().zip(&s1.q).map(|(a, b)| 0.5 * (a + b)).collect();
+        let vm: Vec<f64> = s0.q.iter().zip(&s1.q).map(|(a, b)| (b - a) / dt).collect();
+        let sys = h.system(circuit);
+        let tm = 0.5 * (s0.t + s1.t);
+        let (mut fi, mut fe) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        sys.forces(tm, &qm, &vm, &mut fi, &mut fe, None);
+        let mut q_uncharged = qm.clone();
+        q_uncharged[n] = 0.0;
+        let (mut fi0, mut fe0) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+        sys.forces(tm, &q_uncharged, &vm, &mut fi0, &mut fe0, None);
+        // f_int = f_elastic + f_damping − F_elec in the beam rows.
+        work += (0..n).map(|i| (fi0[i] - fi[i]) * (s1.q[i] - s0.q[i])).sum::<f64>();
+        let patch = h.patch().unwrap();
+        let v_mid = qm[n] - patch.voltage(h.beam(), &qm[..n]); // ξ is Q/C^S in volts
+        heat += dt * g * v_mid * 0.5 * (v0 + v1);
+        steps += 1;
+        if before < 0.0 && tip(&h) >= 0.0 && steps > 10 {
+            break;
+        }
+    }
+    let du = h.electric_energy() - u0;
+    let imbalance = -work - (du + heat);
+    let rel = imbalance.abs() / heat;
+    println!(
+        "power balance over one cycle ({steps} steps, t = {t0:.4}–{:.4} s, f = {:.3} Hz): electric work on \
+         the beam {work:.6e} J, ΔU_el {du:.3e} J, dissipation in R ∥ r {heat:.6e} J, imbalance {imbalance:.3e} J \
+         = {rel:.2e} of the dissipation",
+        h.time(),
+        1.0 / (h.time() - t0)
+    );
+    assert!(heat > 0.0 && work < 0.0, "coupled::system: the beam must give energy to the circuit");
+    assert!(
+        rel <= 1e-6,
+        "coupled::system / beam::dynamics: discrete power balance off by {rel:.3e} of the dissipation"
+    );
+}
+
+/// RC decay with the beam held in the released shape of the `free_vibration` preset
+/// (tip at 0.04 m, V_p ≈ const ≠ 0): with ∂V_p/∂t = 0 the circuit equation of
+/// `piezo::circuit` (Kirchhoff's form of Eq. 13, R ∥ r) is V̇ = −V/τ,
+/// τ = C^S R r/(R + r), so V(t) = V₀ e^{−t/τ}. The charge row is integrated alone
+/// ([`flutter_harvester::coupled::system::HeldBeam`]: the coupled system's own row,
+/// beam coordinates fixed) by the configured generalised-α (ρ∞ = 0.9) from the
+/// consistent start ξ = V₀ + V_p, ξ̇ = −V₀/τ, ξ̈ = V₀/τ².
+///
+/// Reference: V₀ e^{−t/τ} over 5τ. Tolerance: the scheme is second order with an
+/// error growing like (Δt/τ)² t/τ; the trapezoidal rule's constant is 1/12, so at
+/// Δt = τ/100 over 5τ the relative error is ≈ 4e-5: tolerance 1e-4 at τ/100, and the
+/// error must fall by 4 ± 0.4 when Δt halves (second order; a wrong τ, e.g. the
+/// paper's printed 1 − R/r, would give a 5·2R/r = 2.5 % error that does not fall).
+/// Suspect `coupled::system` (charge row) or `piezo::circuit` on failure.
+#[test]
+fn rc_decay_with_the_beam_held() {
+    let cfg = preset("free_vibration").unwrap();
+    let h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let held = h.held_beam(circuit).expect("the paper harvester has a patch");
+    let vp = held.induced_voltage();
+    let c_s = h.patch().unwrap().capacitance;
+    let (r_load, r_leak) = (cfg.circuit.load_resistance, cfg.circuit.internal_resistance);
+    let tau = c_s * r_load * r_leak / (r_load + r_leak);
+    let v0 = 1.0;
+    let ga = GeneralizedAlpha::from_config(&cfg.solver);
+    let run = |divisions: usize| -> f64 {
+        let dt = tau / divisions as f64;
+        let mut s = State { t: 0.0, q: vec![v0 + vp], v: vec![-v0 / tau], a: vec![v0 / (tau * tau)] };
+        let mut ws = Workspace::new(&held);
+        let mut worst = 0.0f64;
+        for k in 1..=5 * divisions {
+            ga.step(&held, &mut s, dt, &mut ws).expect("coupled::system: charge-row step");
+            let exact = v0 * (-(k as f64) * dt / tau).exp();
+            worst = worst.max(((s.q[0] - vp) - exact).abs() / exact);
+        }
+        worst
+    };
+    let (e100, e200) = (run(100), run(200));
+    println!(
+        "RC decay: V_p = {vp:.4} V held, τ = {:.6e} s (C^S = {c_s:.4e} F, R ∥ r = {:.6e} Ω); worst relative \
+         error over 5τ: {e100:.3e} at Δt = τ/100, {e200:.3e} at τ/200 (ratio {:.3})",
+        tau,
+        tau / c_s,
+        e100 / e200
+    );
+    assert!(vp.abs() > 0.1, "coupled::system: the held shape should induce a voltage (V_p = {vp})");
+    assert!(e100 <= 1e-4, "coupled::system / piezo::circuit: RC decay off by {e100:.3e} at Δt = τ/100");
+    assert!(
+        (e100 / e200 - 4.0).abs() <= 0.4,
+        "coupled::system / beam::dynamics: RC decay error ratio {} on halving Δt (second order: 4)",
+        e100 / e200
+    );
+}
+
+/// Time histories of a free-vibration run: time, tip z, terminal voltage V, V_p.
+struct FreeRun {
+    t: Vec<f64>,
+    tip: Vec<f64>,
+    v: Vec<f64>,
+    vp: Vec<f64>,
+}
+
+fn free_run(cfg: &HarvesterConfig, t_end: f64) -> FreeRun {
+    let mut h = Harvester::new(cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: cfg.fluid.flow_speed, circuit };
+    let dt = cfg.solver.time_step;
+    let mut r = FreeRun { t: vec![], tip: vec![], v: vec![], vp: vec![] };
+    let record = |h: &Harvester, r: &mut FreeRun| {
+        let s = h.snapshot(circuit);
+        r.t.push(s.time);
+        r.tip.push(s.tip_displacement);
+        r.v.push(s.circuit.voltage);
+        r.vp.push(s.induced_voltage);
+    };
+    record(&h, &mut r);
+    for k in 0..(t_end / dt).round() as usize {
+        h.step(&inputs, dt).unwrap_or_else(|e| panic!("coupled::harvester: free vibration step {k}: {e}"));
+        record(&h, &mut r);
+    }
+    r
+}
+
+/// Upward zero crossings (linear interpolation).
+fn upward_crossings(t: &[f64], x: &[f64]) -> Vec<f64> {
+    (1..x.len())
+        .filter(|&i| x[i - 1] < 0.0 && x[i] >= 0.0)
+        .map(|i| t[i - 1] + (t[i] - t[i - 1]) * x[i - 1] / (x[i - 1] - x[i]))
+        .collect()
+}
+
+/// Largest value of x on each interval between consecutive upward crossings.
+fn cycle_peaks(r: &FreeRun, x: &[f64], crossings: &[f64]) -> Vec<f64> {
+    crossings
+        .windows(2)
+        .map(|w| {
+            r.t.iter()
+                .zip(x)
+                .filter(|(t, _)| **t >= w[0] && **t < w[1])
+                .map(|(_, v)| *v)
+                .fold(f64::MIN, f64::max)
+        })
+        .collect()
+}
+
+/// RMS of x over [a, b) (samples).
+fn rms_between(r: &FreeRun, x: &[f64], a: f64, b: f64) -> f64 {
+    let v: Vec<f64> = r.t.iter().zip(x).filter(|(t, _)| **t >= a && **t < b).map(|(_, v)| v * v).collect();
+    (v.iter().sum::<f64>() / v.len() as f64).sqrt()
+}
+
+/// The first bending mode of the linearised, R ∥ r-loaded harvester (straight
+/// reference): the complex eigenvalue λ = σ + iω_d of
+/// M ë + C ė + K₀ e − Q g = 0, Q̇ = −G(Q/C^S − gᵀe), C = αM + βK_bend (Eq. 14's
+/// Rayleigh form), g = ∂V_p/∂e. Returns (f_d \[Hz\], ζ = −σ/|λ|, |λ|).
+fn loaded_first_mode(h: &Harvester, load: f64, leakage: f64) -> (f64, f64, f64) {
+    use nalgebra::DMatrix;
+    let beam = h.beam();
+    let patch = h.patch().unwrap();
+    let n = beam.dim();
+    let q0 = beam.reference();
+    let mut g = vec![0.0; n];
+    patch.voltage_derivatives(beam, &q0, &mut g, None);
+    let m = beam.mass_matrix().to_dense();
+    let k0 = beam.tangent_stiffness(&q0).to_dense();
+    let (alpha, beta) = beam.rayleigh();
+    let c = alpha * &m + beta * beam.bending_stiffness_reference().to_dense();
+    let minv = m.try_inverse().expect("mass matrix invertible");
+    let (gc, cs) = (parallel_conductance(load, leakage), patch.capacitance);
+    let gv = nalgebra::DVector::from_vec(g);
+    let mut a = DMatrix::<f64>::zeros(2 * n + 1, 2 * n + 1);
+    a.view_mut((0, n), (n, n)).copy_from(&DMatrix::identity(n, n));
+    a.view_mut((n, 0), (n, n)).copy_from(&(-&minv * &k0));
+    a.view_mut((n, n), (n, n)).copy_from(&(-&minv * &c));
+    a.view_mut((n, 2 * n), (n, 1)).copy_from(&(&minv * &gv));
+    a.view_mut((2 * n, 0), (1, n)).copy_from(&(gc * gv.transpose()));
+    a[(2 * n, 2 * n)] = -gc / cs;
+    let lam = a
+        .complex_eigenvalues()
+        .iter()
+        .filter(|l| l.im > 1e-6)
+        .copied()
+        .min_by(|x, y| x.im.total_cmp(&y.im))
+        .expect("an oscillatory mode");
+    (lam.im / std::f64::consts::TAU, -lam.re / lam.norm(), lam.norm())
+}
+
+/// Measured frequency [Hz], damping ratios per cycle (log decrement of the tip's
+/// cycle maxima) and the mean V-behind-tip phase lag [deg] of a run.
+fn free_vibration_measures(r: &FreeRun) -> (f64, Vec<f64>, f64, Vec<f64>) {
+    let zc = upward_crossings(&r.t, &r.tip);
+    let f = (zc.len() - 1) as f64 / (zc[zc.len() - 1] - zc[0]);
+    let peaks = cycle_peaks(r, &r.tip, &zc);
+    let zetas: Vec<f64> = peaks
+        .windows(2)
+        .map(|p| {
+            let d = (p[0] / p[1]).ln();
+            d / (4.0 * std::f64::consts::PI.powi(2) + d * d).sqrt()
+        })
+        .collect();
+    let vc = upward_crossings(&r.t, &r.v);
+    let lags: Vec<f64> =
+        zc.iter().filter_map(|&tz| vc.iter().find(|&&tv| tv > tz).map(|tv| 360.0 * f * (tv - tz))).collect();
+    (f, zetas, zc[0], lags)
+}
+
+/// Paper §3.1, Fig. 8: the free vibration of the harvester (preset `free_vibration`:
+/// tip released at rest from 0.04 m, R = 1 MΩ ∥ r = 400 MΩ, α = 4.5, β = 1.3e-4),
+/// 1 s, in vacuum (the reference case) and in still air (ρ = 1.2 kg/m³, U = 0).
+/// The preset releases the tip from 0.04 m (the paper says "the center point"; the
+/// preset takes the tip). The air run uses a coarser lattice (26 × 6 panels, Δt =
+/// 2e-4 s, at most 100 wake rows) to fit the time budget, and a prescribed wake: at
+/// U = 0 the rows of a free wake pile up at the trailing edge, and the coupling
+/// failed at t = 0.445 s (measured: 30 sub-iterations, relative change 1.04).
+///
+/// References and tolerances:
+/// - Frequency: the first complex eigenvalue of the linearised FE harvester with the
+///   R ∥ r load (mass, K₀, Rayleigh C, the patch coupling g = ∂V_p/∂e and the charge
+///   row; no air). The vacuum run must match it within 1 % (the amplitude, 31 % of
+///   L, adds a geometric-nonlinear shift of a few 0.1 %). In air the reference does
+///   not include the air's added mass: the run's frequency must be lower, with an
+///   added-mass ratio (f_vac/f_air)² − 1 between 0.2 and 1.0 times the strip-theory
+///   value ρπb²/4 ∫w² dx / φᵀMφ (2D flat plate strips across the span, an upper
+///   bound: the 3D flow around a plate of L/b = 2.2 relieves it).
+/// - Decay: ζ from the eigenvalue = Eq. 14's Rayleigh ratio α/(2ω) + βω/2 plus the
+///   electrical damping of the load. Vacuum: the mean log-decrement ζ of the first
+///   four cycles within 5 % of it.
+///
+/// Measured: vacuum 7.370 Hz vs FE 7.348 Hz (+0.30 %), ζ 0.0511 vs 0.0518 (Eq. 14
+/// part 0.0517, electric 1.2e-4), lag 90.3° vs 89.3°, RMS V/V_p 0.0388 vs 0.0384,
+/// max |V| 5.0 V; air 6.930 Hz (added-mass ratio 0.131, 0.81× strip theory),
+/// ζ 0.0625, lag 89.7° vs 88.5°, RMS V/V_p 0.0361 vs 0.0361, max |V| 4.7 V. Air: larger than vacuum (the shed wake carries
+///   energy away), by less than 0.05.
+/// - Phase: R ω C^S ≈ 0.02 ≪ 1, so the patch is nearly short-circuited and the
+///   quasi-static circuit response is V = −(sR'C^S/(1 + sR'C^S)) V_p (from
+///   Q̇ = −G V, V = Q/C^S − V_p; R' = R ∥ r, s = −ζω + iω_d the measured motion):
+///   V ≈ −R'C^S dV_p/dt lags V_p, and the tip (V_p ∝ root curvature, > 0 for a tip
+///   deflected to +z: same sign as the tip), by ≈ 90° − asin ζ + arg(1 + sR'C^S).
+///   The measured lag (upward zero crossings of the tip and then of V, mean over
+///   the cycles after the first) within 3°.
+/// - Voltage amplitude: RMS of V over the second to fourth cycle over that of V_p
+///   within 5 % of |sR'C^S/(1 + sR'C^S)|.
+///
+/// Suspect `piezo::patch` / `coupled::system` (frequency, phase, amplitude),
+/// `beam::damping` (decay) or `aero` (the air run) on failure.
+#[test]
+fn fig8_free_vibration_frequency_decay_and_phase() {
+    let tau = std::f64::consts::TAU;
+    let base = preset("free_vibration").unwrap();
+    let (r_load, r_leak) = (base.circuit.load_resistance, base.circuit.internal_resistance);
+    let mut vac = base.clone();
+    vac.fluid.density = 0.0;
+    let h = Harvester::new(&vac).unwrap();
+    let (f_fe, zeta_fe, w_fe) = loaded_first_mode(&h, r_load, r_leak);
+    let (alpha, beta) = h.beam().rayleigh();
+    let zeta_eq14 = alpha / (2.0 * w_fe) + beta * w_fe / 2.0;
+    let cs = h.patch().unwrap().capacitance;
+    let r_par = r_load * r_leak / (r_load + r_leak);
+    // Strip-theory added mass of the first mode.
+    let modes = flutter_harvester::beam::damping::modes(h.beam());
+    let phi: Vec<f64> = modes.shapes.column(0).iter().copied().collect();
+    let q0 = h.beam().reference();
+    let shifted: Vec<f64> = q0.iter().zip(&phi).map(|(a, b)| a + b).collect();
+    let l = h.beam().length();
+    let npts = 400;
+    let w2: f64 = (0..npts)
+        .map(|k| {
+            let x = l * (k as f64 + 0.5) / npts as f64;
+            (h.beam().position(&shifted, x)[1] - h.beam().position(&q0, x)[1]).powi(2) * l / npts as f64
+        })
+        .sum();
+    let b = base.beam.width;
+    let mu_strip = base.fluid.density * std::f64::consts::PI * b * b / 4.0 * w2; // φᵀMφ = 1
+
+    let t0 = std::time::Instant::now();
+    let rv = free_run(&vac, 1.0);
+    let t_vac = t0.elapsed().as_secs_f64();
+    let mut air = base.clone();
+    air.aero.panels_chordwise = 26;
+    air.aero.panels_spanwise = 6;
+    air.aero.max_wake_rows = 100;
+    air.aero.free_wake = false;
+    air.solver.time_step = 2e-4;
+    let t0 = std::time::Instant::now();
+    let ra = free_run(&air, 1.0);
+    let t_air = t0.elapsed().as_secs_f64();
+
+    let s_of = |f: f64, zeta: f64| {
+        let wd = tau * f;
+        let wn = wd / (1.0 - zeta * zeta).sqrt();
+        nalgebra::Complex::new(-zeta * wn, wd)
+    };
+    let h_of = |s: nalgebra::Complex<f64>| {
+        let x = s * (r_par * cs);
+        -x / (x + 1.0)
+    };
+    let mut report = vec![];
+    for (name, r, secs) in [("vacuum", &rv, t_vac), ("air", &ra, t_air)] {
+        let (f, zetas, _, lags) = free_vibration_measures(r);
+        let zeta = zetas[..4].iter().sum::<f64>() / 4.0;
+        let s = s_of(f, zeta);
+        let hs = h_of(s);
+        let lag_pred = -hs.arg().to_degrees();
+        // The first crossing still carries the release's higher modes (V weights
+        // mode 2 by its 6× higher frequency): average the later cycles.
+        let lag = lags[1..].iter().sum::<f64>() / (lags.len() - 1) as f64;
+        let zc = upward_crossings(&r.t, &r.tip);
+        let ratio = rms_between(r, &r.v, zc[1], zc[4]) / rms_between(r, &r.vp, zc[1], zc[4]);
+        let vmax = r.v.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        println!(
+            "Fig. 8 {name} ({secs:.1} s): f = {f:.4} Hz (FE loaded {f_fe:.4} Hz, {:+.3} %), ζ per cycle {:?} \
+             (mean of 4: {zeta:.4}; FE {zeta_fe:.4} = Eq. 14 {zeta_eq14:.4} + electric {:.2e}), V lags tip by \
+             {:?} deg (mean {lag:.2}, quasi-static {lag_pred:.2}), RωC = {:.4}, max |V| = {vmax:.4} V, \
+             V_p(0) = {:.4} V, RMS V/V_p {ratio:.5} (|H(s)| {:.5})",
+            100.0 * (f / f_fe - 1.0),
+            zetas.iter().map(|z| format!("{z:.4}")).collect::<Vec<_>>(),
+            zeta_fe - zeta_eq14,
+            lags.iter().map(|z| format!("{z:.1}")).collect::<Vec<_>>(),
+            r_load * tau * f * cs,
+            r.vp[0],
+            hs.norm()
+        );
+        report.push((f, zeta));
+        assert!(
+            (lag - lag_pred).abs() <= 3.0,
+            "piezo::circuit / coupled::system ({name}): V lags the tip by {lag:.2}°, quasi-static {lag_pred:.2}°"
+        );
+        assert!(
+            (ratio / hs.norm() - 1.0).abs() <= 0.05,
+            "piezo::patch / coupled::system ({name}): RMS V/V_p {ratio:.5} vs |H(s)| {:.5}",
+            hs.norm()
+        );
+    }
+    let ((f_v, z_v), (f_a, z_a)) = (report[0], report[1]);
+    let mu = (f_v / f_a).powi(2) - 1.0;
+    println!(
+        "added mass: measured (f_vac/f_air)² − 1 = {mu:.4}, strip theory {mu_strip:.4} ({:.2}×)",
+        mu / mu_strip
+    );
+    assert!(
+        (f_v / f_fe - 1.0).abs() <= 0.01,
+        "coupled::harvester / piezo::patch: vacuum frequency {f_v:.4} Hz vs FE {f_fe:.4} Hz"
+    );
+    assert!((z_v / zeta_fe - 1.0).abs() <= 0.05, "beam::damping: vacuum ζ {z_v:.4} vs FE {zeta_fe:.4}");
+    assert!(
+        mu >= 0.2 * mu_strip && mu <= mu_strip,
+        "aero: added-mass ratio {mu:.4} outside [0.2, 1] × strip theory {mu_strip:.4}"
+    );
+    assert!(z_a > z_v && z_a < z_v + 0.05, "aero: ζ in air {z_a:.4} vs vacuum {z_v:.4}");
 }
