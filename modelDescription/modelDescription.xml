@@ -122,11 +122,11 @@
       <Real unit="J"/>
     </ScalarVariable>
     <!-- index 10 -->
-    <ScalarVariable name="rms_voltage" valueReference="16" description="RMS voltage, exponentially weighted over statistics.window" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rms_voltage" valueReference="16" description="RMS voltage over the trailing statistics.window (its whole cycles)" causality="output" variability="continuous" initial="calculated">
       <Real unit="V"/>
     </ScalarVariable>
     <!-- index 11 -->
-    <ScalarVariable name="mean_power" valueReference="17" description="mean power, exponentially weighted over statistics.window" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="mean_power" valueReference="17" description="mean power over the trailing statistics.window (its whole cycles)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W"/>
     </ScalarVariable>
     <!-- index 12 -->
@@ -146,7 +146,7 @@
       <String start="paper"/>
     </ScalarVariable>
     <!-- index 16 -->
-    <ScalarVariable name="statistics.window" valueReference="101" description="time constant of the running statistics rms_voltage and mean_power" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="statistics.window" valueReference="101" description="trailing window of rms_voltage and mean_power (and the time constant of the running mean that frequency crosses)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="1e-6" max="1000000" start="0.5"/>
     </ScalarVariable>
     <!-- index 17 -->

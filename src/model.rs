@@ -25,6 +25,7 @@
 //! bit-identically.
 
 use crate::config::HarvesterConfig;
+use crate::coupled::monitor::WindowMonitor;
 use crate::variables::{self, Access, Parameters, ValueReference, Variable};
 
 pub mod state;
@@ -112,9 +113,11 @@ pub struct Outputs {
     pub power: f64,
     /// ∫ power dt since the start \[J\] (trapezoidal over the internal sub-steps).
     pub harvested_energy: f64,
-    /// RMS voltage \[V\], exponentially weighted with time constant `statistics.window`.
+    /// RMS voltage \[V\] over the trailing `statistics.window` (its whole cycles; the
+    /// whole window before two cycles fit), from the internal sub-steps' samples.
     pub rms_voltage: f64,
-    /// Mean power \[W\], exponentially weighted with time constant `statistics.window`.
+    /// Mean power \[W\] over the trailing `statistics.window` (its whole cycles; the
+    /// whole window before two cycles fit).
     pub mean_power: f64,
     /// 1 / (time between the last two upward crossings of the tip displacement through
     /// its running mean) \[Hz\]; 0 until there are two.
@@ -164,30 +167,67 @@ pub enum Phase {
     Simulation,
 }
 
+/// Most samples a statistics monitor stores (per signal): the window is sampled at
+/// least every `statistics.window / MAX_WINDOW_SAMPLES`, so memory and the state
+/// blob stay bounded (~320 kB for both monitors) whatever the window and step. At
+/// the default window (0.5 s) that spacing is 25 µs: every internal step of
+/// Δt ≥ 25 µs is kept.
+pub const MAX_WINDOW_SAMPLES: usize = 10_000;
+
 /// Running statistics over the internal sub-steps (part of the state).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+///
+/// `rms_voltage` and `mean_power` come from trailing-window monitors
+/// ([`WindowMonitor`]) of the voltage and the power over the last
+/// `statistics.window` seconds, over the whole cycles in it (the whole window before
+/// two cycles fit). `frequency` still uses an exponentially weighted running mean
+/// of the tip displacement (time constant `statistics.window`) as its crossing level.
+#[derive(Clone, Debug, PartialEq)]
 struct Statistics {
     energy: f64,
     last_power: f64,
     weight: f64,
-    mean_v2: f64,
-    mean_p: f64,
     mean_x: f64,
     last_dev: f64,
     last_crossing: f64,
     has_crossing: bool,
     frequency: f64,
+    voltage: WindowMonitor,
+    power: WindowMonitor,
 }
 
 impl Statistics {
+    fn new(window: f64) -> Self {
+        Self {
+            energy: 0.0,
+            last_power: 0.0,
+            weight: 0.0,
+            mean_x: 0.0,
+            last_dev: 0.0,
+            last_crossing: 0.0,
+            has_crossing: false,
+            frequency: 0.0,
+            voltage: WindowMonitor::bounded(window, MAX_WINDOW_SAMPLES),
+            power: WindowMonitor::bounded(window, MAX_WINDOW_SAMPLES),
+        }
+    }
+
+    /// The first sample, at the start time.
+    fn start(&mut self, t: f64, s: &Instant) {
+        let power = s.voltage * s.current;
+        self.last_power = power;
+        self.last_dev = 0.0;
+        self.voltage.push(t, s.voltage);
+        self.power.push(t, power);
+    }
+
     fn update(&mut self, t_end: f64, dt: f64, s: &Instant, window: f64) {
         let power = s.voltage * s.current;
         self.energy += 0.5 * (self.last_power + power) * dt;
         self.last_power = power;
+        self.voltage.push(t_end, s.voltage);
+        self.power.push(t_end, power);
         let a = (-dt / window).exp();
         self.weight = a * self.weight + (1.0 - a);
-        self.mean_v2 = a * self.mean_v2 + (1.0 - a) * s.voltage * s.voltage;
-        self.mean_p = a * self.mean_p + (1.0 - a) * power;
         self.mean_x = a * self.mean_x + (1.0 - a) * s.tip_displacement;
         let dev = s.tip_displacement - self.mean_x / self.weight;
         if self.last_dev < 0.0 && dev >= 0.0 {
@@ -206,8 +246,6 @@ impl Statistics {
             self.energy,
             self.last_power,
             self.weight,
-            self.mean_v2,
-            self.mean_p,
             self.mean_x,
             self.last_dev,
             self.last_crossing,
@@ -216,20 +254,28 @@ impl Statistics {
             w.f64(x);
         }
         w.bool(self.has_crossing);
+        // postcard stores every f64 as its little-endian bit pattern: bit-exact.
+        for m in [&self.voltage, &self.power] {
+            w.bytes(&postcard::to_allocvec(m).expect("postcard serialises plain data"));
+        }
     }
 
     fn read(r: &mut Reader<'_>) -> Result<Self, ModelError> {
+        let monitor = |r: &mut Reader<'_>| -> Result<WindowMonitor, ModelError> {
+            postcard::from_bytes(r.bytes()?)
+                .map_err(|e| ModelError::Invalid(format!("corrupted FMU state: statistics monitor: {e}")))
+        };
         Ok(Self {
             energy: r.f64()?,
             last_power: r.f64()?,
             weight: r.f64()?,
-            mean_v2: r.f64()?,
-            mean_p: r.f64()?,
             mean_x: r.f64()?,
             last_dev: r.f64()?,
             last_crossing: r.f64()?,
             frequency: r.f64()?,
             has_crossing: r.bool()?,
+            voltage: monitor(r)?,
+            power: monitor(r)?,
         })
     }
 }
@@ -280,6 +326,7 @@ impl<P: Physics> Model<P> {
     pub fn new() -> Self {
         let params = Parameters::default();
         let inputs = Inputs::from_config(&params.config);
+        let stats = Statistics::new(params.statistics_window);
         Self {
             params,
             overrides: Vec::new(),
@@ -291,7 +338,7 @@ impl<P: Physics> Model<P> {
             time: 0.0,
             last_successful_time: 0.0,
             terminated: false,
-            stats: Statistics::default(),
+            stats,
             physics: None,
             instant: None,
         }
@@ -386,10 +433,9 @@ impl<P: Physics> Model<P> {
             validate_config(&self.params.config)?;
             let p = P::new(&self.physics_config(&self.inputs))?;
             self.init_inputs = self.inputs;
-            self.stats = Statistics::default();
+            self.stats = Statistics::new(self.params.statistics_window);
             let s = p.instant(&self.inputs);
-            self.stats.last_power = s.voltage * s.current;
-            self.stats.last_dev = 0.0;
+            self.stats.start(self.time, &s);
             self.physics = Some(p);
         }
         Ok(self.physics.as_mut().expect("just built"))
@@ -482,7 +528,6 @@ impl<P: Physics> Model<P> {
             }
         };
         let st = &self.stats;
-        let w = if st.weight > 0.0 { st.weight } else { 1.0 };
         Ok(Outputs {
             tip_displacement: s.tip_displacement,
             tip_velocity: s.tip_velocity,
@@ -490,8 +535,8 @@ impl<P: Physics> Model<P> {
             current: s.current,
             power: s.voltage * s.current,
             harvested_energy: st.energy,
-            rms_voltage: (st.mean_v2 / w).max(0.0).sqrt(),
-            mean_power: st.mean_p / w,
+            rms_voltage: st.voltage.rms(),
+            mean_power: st.power.mean(),
             frequency: st.frequency,
             lift: s.lift,
             piezo_strain_max: s.piezo_strain_max,

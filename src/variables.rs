@@ -35,8 +35,9 @@ pub struct Parameters {
     pub preset: String,
     /// The harvester configuration.
     pub config: HarvesterConfig,
-    /// Time constant \[s\] of the exponentially weighted running statistics
-    /// (`rms_voltage`, `mean_power`).
+    /// Length \[s\] of the trailing window of the running statistics
+    /// (`rms_voltage`, `mean_power`), and the time constant of the running mean that
+    /// `frequency` detects its crossings against.
     pub statistics_window: f64,
     /// ζ \[-\] of `damping.model = modal_ratio`, kept while Rayleigh damping is active.
     pub modal_zeta: f64,
@@ -341,14 +342,14 @@ pub static VARIABLES: &[Variable] = &[
         16,
         "rms_voltage",
         Some("V"),
-        "RMS voltage, exponentially weighted over statistics.window",
+        "RMS voltage over the trailing statistics.window (its whole cycles)",
         rms_voltage
     ),
     output!(
         17,
         "mean_power",
         Some("W"),
-        "mean power, exponentially weighted over statistics.window",
+        "mean power over the trailing statistics.window (its whole cycles)",
         mean_power
     ),
     output!(
@@ -382,7 +383,7 @@ pub static VARIABLES: &[Variable] = &[
         unit: Some("s"),
         min: Some(1e-6),
         max: Some(1e6),
-        description: "time constant of the running statistics rms_voltage and mean_power",
+        description: "trailing window of rms_voltage and mean_power (and the time constant of the running mean that frequency crosses)",
         access: Access::Real(
             |p: &Parameters| p.statistics_window,
             |p: &mut Parameters, v: f64| p.statistics_window = v,

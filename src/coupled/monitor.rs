@@ -3,8 +3,9 @@
 //! cycle ("RMS values … after LCO amplitudes converged", Fig. 9).
 //!
 //! The state is a bounded ring of samples (the window divided by the sampling
-//! interval) plus running sums, so memory stays flat over arbitrarily long runs and
-//! a saved/restored monitor continues bit-identically.
+//! interval, or by [`WindowMonitor::bounded`]'s minimum interval, whichever is
+//! fewer), so memory stays flat over arbitrarily long runs and a saved/restored
+//! monitor continues bit-identically.
 
 use std::collections::VecDeque;
 
@@ -17,12 +18,33 @@ pub struct WindowMonitor {
     window: f64,
     /// (t, value) samples inside the window, oldest first.
     samples: VecDeque<(f64, f64)>,
+    /// Smallest spacing \[s\] kept between stored samples (0: every sample).
+    #[serde(default)]
+    min_interval: f64,
 }
 
 impl WindowMonitor {
     /// A monitor over the trailing `window` seconds.
     pub fn new(window: f64) -> Self {
-        Self { window, samples: VecDeque::new() }
+        Self { window, samples: VecDeque::new(), min_interval: 0.0 }
+    }
+
+    /// A monitor over the trailing `window` seconds that stores at most about
+    /// `max_samples` samples (at most `max_samples` + 4): a sample closer than window/`max_samples` to the
+    /// stored one before the newest replaces the newest (so the newest value is
+    /// always there). The statistics then use the signal subsampled at that spacing.
+    pub fn bounded(window: f64, max_samples: usize) -> Self {
+        Self { window, samples: VecDeque::new(), min_interval: window / max_samples.max(1) as f64 }
+    }
+
+    /// Number of stored samples.
+    pub fn len(&self) -> usize {
+        self.samples.len()
+    }
+
+    /// True when no sample is stored.
+    pub fn is_empty(&self) -> bool {
+        self.samples.is_empty()
     }
 
     /// Window length \[s\].
@@ -43,6 +65,10 @@ impl WindowMonitor {
                     self.samples.clear();
                 }
             }
+        }
+        let n = self.samples.len();
+        if n >= 2 && t - self.samples[n - 2].0 < self.min_interval {
+            self.samples.pop_back();
         }
         self.samples.push_back((t, value));
         while self.samples.len() > 2 && self.samples[1].0 <= t - self.window {
@@ -169,6 +195,22 @@ mod tests {
         let m = sine(10.0, 1.0, 1e-4, 5.0, 0.2);
         assert!(m.samples.len() <= 2002, "{}", m.samples.len());
         assert!(m.span() <= 0.2 + 1e-4 + 1e-12);
+    }
+
+    #[test]
+    fn bounded_monitor_caps_memory_and_keeps_the_rms() {
+        // A 100 s window sampled every 1e-4 s would hold 1e6 samples; capped at 2000
+        // (one per 0.05 s) a 0.37 Hz sine is still resolved (54 samples per period).
+        let mut m = WindowMonitor::bounded(100.0, 2000);
+        let n = 1_500_000;
+        for i in 0..=n {
+            let t = i as f64 * 1e-4;
+            m.push(t, (2.0 * PI * 0.37 * t).sin());
+        }
+        assert!(m.len() <= 2000 + 4, "coupled::monitor: {} samples", m.len());
+        assert_eq!(m.samples.back().unwrap().0, n as f64 * 1e-4, "the newest sample is kept");
+        let rms = m.rms();
+        assert!((rms * 2f64.sqrt() - 1.0).abs() < 1e-3, "coupled::monitor: bounded rms {rms}");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! numbers, so they hold for the real harvester too.
 
 use super::*;
+use crate::coupled::monitor::WindowMonitor;
 use crate::variables::vr;
 
 type M = Model<ActivePhysics>;
@@ -21,6 +22,8 @@ fn run(m: &mut M, steps: usize, h: f64) -> Vec<f64> {
         m.do_step(t, h).unwrap();
         out.push(m.get_real(vr("tip_displacement")).unwrap());
         out.push(m.get_real(vr("voltage")).unwrap());
+        out.push(m.get_real(vr("rms_voltage")).unwrap());
+        out.push(m.get_real(vr("mean_power")).unwrap());
     }
     out
 }
@@ -213,4 +216,65 @@ pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
 #[test]
 fn the_harvester_honours_the_physics_contract() {
     physics_contract::<crate::coupled::harvester::Harvester>(&crate::presets::preset("coarse").unwrap());
+}
+
+/// `rms_voltage` and `mean_power` are trailing-window statistics
+/// ([`WindowMonitor`], window `statistics.window`), at the model API level: an
+/// external circuit imposes V(t) = a sin(2π f t) (inputs held over each
+/// communication step h = Δt: the model samples a sin(2π f t_k) at t_k + h, a
+/// delayed sinusoid), the beam in vacuum.
+///
+/// - After a full window (0.2 s, five periods at 25 Hz, 200 samples per period)
+///   rms_voltage = a/√2 within 1e-3 (the sampled sinusoid's trapezoidal RMS over
+///   whole periods is exact up to O((2π/200)²) in the clipped crossings).
+/// - The outputs are exactly the trailing-window statistics of the voltage and
+///   power samples (bit-identical to a [`WindowMonitor`] fed with the outputs).
+/// - A window after the signal stops, rms_voltage is exactly 0 (an exponential
+///   average with time constant `statistics.window` would still give a/√2 · e^{-1/2}).
+#[test]
+fn rms_voltage_of_an_imposed_sinusoid_over_the_trailing_window() {
+    let window = 0.2;
+    let mut m = M::new();
+    m.set_string(vr("preset"), "coarse").unwrap();
+    m.set_real(vr("fluid.density"), 0.0).unwrap();
+    m.set_boolean(vr("circuit.external"), true).unwrap();
+    m.set_real(vr("statistics.window"), window).unwrap();
+    m.enter_initialization().unwrap();
+    m.exit_initialization().unwrap();
+    let h = m.parameters().config.solver.time_step;
+    let (a, f) = (2.0, 25.0);
+    let mut v_mon = WindowMonitor::bounded(window, MAX_WINDOW_SAMPLES);
+    let mut p_mon = WindowMonitor::bounded(window, MAX_WINDOW_SAMPLES);
+    v_mon.push(0.0, m.get_real(vr("voltage")).unwrap());
+    p_mon.push(0.0, m.get_real(vr("power")).unwrap());
+    let mut step = |m: &mut M, v: f64| {
+        m.set_real(vr("terminal_voltage"), v).unwrap();
+        let t = m.time();
+        m.do_step(t, h).unwrap();
+        v_mon.push(m.time(), m.get_real(vr("voltage")).unwrap());
+        p_mon.push(m.time(), m.get_real(vr("power")).unwrap());
+        (v_mon.rms(), p_mon.mean())
+    };
+    let n = (1.25 * window / h).round() as usize;
+    let mut expected = (0.0, 0.0);
+    for k in 0..n {
+        expected = step(&mut m, a * (2.0 * std::f64::consts::PI * f * k as f64 * h).sin());
+    }
+    let rms = m.get_real(vr("rms_voltage")).unwrap();
+    let mean_power = m.get_real(vr("mean_power")).unwrap();
+    assert!(
+        (rms / (a / 2f64.sqrt()) - 1.0).abs() < 1e-3,
+        "model statistics: rms_voltage {rms} of a sinusoid of amplitude {a}"
+    );
+    assert_eq!(rms.to_bits(), expected.0.to_bits(), "model statistics: rms_voltage is not the window RMS");
+    assert_eq!(
+        mean_power.to_bits(),
+        expected.1.to_bits(),
+        "model statistics: mean_power is not the window mean"
+    );
+    assert!(mean_power != 0.0, "the imposed voltage drives a current");
+    for _ in 0..(window / h).round() as usize + 3 {
+        step(&mut m, 0.0);
+    }
+    assert_eq!(m.get_real(vr("rms_voltage")).unwrap(), 0.0, "model statistics: the window did not forget");
 }
