@@ -345,7 +345,7 @@ pub struct AeroConfig {
     /// few cycles: the lift jumps by newtons from step to step and the coupling
     /// stalls (measured on the coarse preset at 17 m/s: the RMS of the lift's second
     /// difference from step to step is 18 % of the lift's RMS with 1 % of the chord
-    /// and 1.3 % with 2 %, where a clean 7 Hz sinusoid gives 0.01 %).
+    /// and 1.3 % with 2 %, where a clean 27 Hz sinusoid gives 0.1 %).
     /// 2 % of the chord (2.6 mm) is of the order of the physical thickness of the
     /// shear layer leaving the trailing edge (twice the laminar boundary-layer
     /// thickness 5c/√Re_c ≈ 1.4 % c at Re_c ≈ 1.3e5, 15 m/s).

@@ -144,8 +144,8 @@ fn electromechanical_energy_balance() {
 /// to ±3.5 cm at the tip within 0.2 s. With the lattice's 0.05 Δs core in the wake's
 /// convection the free wake turned chaotic at that amplitude: the lift's step-to-step
 /// second difference reached 2.8× the lift's RMS and the coupling stalled at
-/// t = 0.378 s (`aero.wake_core_radius`). Reference: a smooth limit cycle at ~7 Hz,
-/// whose second difference over Δt = 2e-4 s is ~(ωΔt)² ≈ 1e-4 of its amplitude.
+/// t = 0.378 s (`aero.wake_core_radius`). Reference: a smooth limit cycle at ~27 Hz,
+/// whose second difference over Δt = 2e-4 s is ~(ωΔt)² ≈ 1.2e-3 of its amplitude.
 /// Tolerance: the run reaches 0.45 s and the roughness stays below 5 % of the lift's
 /// RMS (measured 1.3 %). Suspect `aero::solver` (commit: wake convection) or
 /// `coupled::harvester` on failure.
