@@ -15,7 +15,7 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("paper", "the paper's harvester, Tables 2-3, flutter run started by the §3.2 force"),
     (
         "free_vibration",
-        "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection in still air, no starting force",
+        "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection in still air (prescribed wake), no starting force",
     ),
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
     (
@@ -33,6 +33,12 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             c.initial.tip_deflection = 0.04;
             c.excitation.force = 0.0;
             c.fluid.flow_speed = 0.0;
+            // In still air a free wake has nothing to carry it away: its rows pile
+            // up at the trailing edge, the plate sweeps through them and the step
+            // fails within 0.2 s (measured, 26 × 6 panels). The shed rows are kept
+            // where they were shed instead (prescribed wake: convected with the
+            // free stream, here zero).
+            c.aero.free_wake = false;
         }
         "coarse" => {
             c.beam.elements = 6;
