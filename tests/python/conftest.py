@@ -3,12 +3,15 @@
 import os
 import pathlib
 import shutil
+import sys
 import tempfile
 
 import pytest
 from fmpy import extract, read_model_description
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+# the sweep package python/flutter_sweep (test_sweep.py)
+sys.path.insert(0, str(ROOT / "python"))
 
 
 @pytest.fixture(scope="session")

@@ -1,0 +1,112 @@
+"""python/flutter_sweep: the settling statistics, the plan, a discarded point, and a
+small sweep on a Dask LocalCluster that must equal the serial sweep bit for bit."""
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from flutter_sweep import FmuArchive, execute, expand, run_point, settle
+
+
+def test_window_statistics_of_a_sine_with_a_harmonic():
+    t = np.arange(0.0, 0.5 + 1e-12, 1e-4)
+    f = 7.3
+    x = 0.01 * np.sin(2 * np.pi * f * t + 0.3) + 0.002 * np.sin(6 * np.pi * f * t)
+    v = 0.5 * np.cos(2 * np.pi * f * t)
+    s = settle.window_stats(t, x, v, v * v / 1e6)
+    assert s["periods"] == 2, "crossings of the mean through the hysteresis band, harmonic ignored"
+    assert s["frequency"] == pytest.approx(f, rel=1e-5)
+    assert s["rms_tip_displacement"] == pytest.approx(math.sqrt((0.01**2 + 0.002**2) / 2), rel=1e-3)
+    assert s["rms_voltage"] == pytest.approx(0.5 / math.sqrt(2), rel=1e-3)
+    assert s["mean_power"] == pytest.approx(0.125 / 1e6, rel=2e-3)
+
+
+def test_settling_criterion():
+    s = settle.Settings(tolerance=0.02, floor_displacement=1e-4, floor_voltage=1e-2)
+    w = lambda d, v: {"rms_tip_displacement": d, "rms_voltage": v}
+    assert settle.is_settled(w(0.010, 5.0), w(0.0101, 5.05), s) == (True, "steady")
+    assert settle.is_settled(w(0.010, 5.0), w(0.011, 5.0), s)[0] is False, "10 % change in displacement"
+    assert settle.is_settled(w(0.010, 5.0), w(0.010, 4.0), s)[0] is False, "20 % change in voltage"
+    assert settle.is_settled(w(2e-5, 1e-3), w(6e-5, 4e-3), s) == (True, "at rest")
+
+
+def test_plan_chains_and_independent_points():
+    spec = {
+        "sweeps": [
+            {"name": "u", "axes": [{"name": "flow_speed", "values": [9, 5, 7]}], "series": ["up", "down", "rest"]},
+            {"name": "g", "axes": [{"name": "load_resistance", "values": [1e5, 1e6]},
+                                   {"name": "beam.length", "values": [0.1, 0.2]}]},
+        ]
+    }
+    points = expand(spec)
+    assert [p["index"] for p in points] == list(range(len(points)))
+    up = [p for p in points if p["series"] == "up"]
+    down = [p for p in points if p["series"] == "down"]
+    assert [p["values"]["flow_speed"] for p in up] == [5, 7, 9]
+    assert [p["values"]["flow_speed"] for p in down] == [9, 7, 5]
+    assert up[0]["start"] == "rest" and up[0]["after"] is None
+    assert [p["after"] for p in up[1:]] == [up[0]["index"], up[1]["index"]]
+    assert down[0]["after"] == up[-1]["index"], "the down sweep continues from the top of the up sweep"
+    assert all(p["keep_state"] for p in up + down[:-1]) and not down[-1]["keep_state"]
+    rest = [p for p in points if p["sweep"] == "u" and p["series"] == "rest"]
+    assert all(p["start"] == "rest" and p["after"] is None and not p["keep_state"] for p in rest)
+    grid = [(p["values"]["load_resistance"], p["values"]["beam.length"]) for p in points if p["sweep"] == "g"]
+    assert grid == [(1e5, 0.1), (1e6, 0.1), (1e5, 0.2), (1e6, 0.2)], "the first axis varies fastest"
+    with pytest.raises(ValueError, match="FMU input"):
+        expand({"sweeps": [{"name": "x", "axes": [{"name": "beam.length", "values": [0.1]}], "series": ["up"]}]})
+
+
+@pytest.fixture(scope="module")
+def archive(fmu_path):
+    return FmuArchive.from_path(fmu_path)
+
+
+def test_a_discard_is_a_recorded_outcome_and_its_chain_goes_on(archive):
+    # one coupling sub-iteration with an unreachable tolerance: the FMU discards the first step
+    spec = {"sweeps": [{"name": "d", "preset": "coarse",
+                        "set": {"solver.coupling_max_iterations": 1, "solver.coupling_tolerance": 1e-16},
+                        "axes": [{"name": "flow_speed", "values": [8.0, 9.0]}], "series": ["up"],
+                        "settings": {"max_time": 0.01, "window": 0.005}}]}
+    first, second = execute.run_serial(expand(spec), archive)
+    assert first["status"] == "discard" and not first["settled"]
+    assert "coupling did not converge" in first["message"], first["message"]
+    assert first["t_end"] == 0.0 and first["trace"]["time"] == [0.0]
+    assert second["status"] == "skipped" and "no state" in second["message"]
+
+
+def small_sweep():
+    """3 speeds below the flutter onset of the coarse preset, up chain and from rest, short."""
+    return {"sweeps": [{"name": "small", "preset": "coarse", "set": {"load_resistance": 1e6},
+                        "axes": [{"name": "flow_speed", "values": [6.0, 8.0, 10.0]}], "series": ["up", "rest"],
+                        "settings": {"max_time": 0.1, "window": 0.05, "step": 2e-3}}]}
+
+
+def test_local_cluster_equals_serial_bit_for_bit_and_in_order(archive):
+    points = expand(small_sweep())
+    events = []
+    t0 = time.perf_counter()
+    serial = execute.run_serial(points, archive)
+    t1 = time.perf_counter()
+    with execute.local_cluster(workers=2, threads_per_point=1) as cluster:
+        from distributed import Client
+
+        with Client(cluster) as client:
+            t2 = time.perf_counter()
+            dask = execute.run_dask(points, archive, client, on_event=events.append)
+            t3 = time.perf_counter()
+    print(f"serial {t1 - t0:.1f} s, LocalCluster (2 workers) {t3 - t2:.1f} s")
+    assert [r["index"] for r in dask] == list(range(len(points)))
+    assert [(r["series"], r["values"]) for r in dask] == [(p["series"], p["values"]) for p in points]
+    for a, b in zip(serial, dask):
+        assert a["status"] == "ok" and b["status"] == "ok", (a["message"], b["message"])
+        strip = lambda r: {k: v for k, v in r.items() if k != "wall_time"}
+        # NaN != NaN: compare the statistics through their bit patterns
+        same = {k: (np.float64(v).tobytes() if isinstance(v, float) else v) for k, v in strip(a).items()}
+        other = {k: (np.float64(v).tobytes() if isinstance(v, float) else v) for k, v in strip(b).items()}
+        assert same == other, f"point {a['index']} differs between serial and LocalCluster"
+    assert serial[1]["t_start"] == pytest.approx(0.1), "the chain continued in time from its predecessor"
+    assert serial[1]["trace"] != serial[4]["trace"], "from the previous state differs from from rest"
+    done = sorted(e["index"] for e in events if e["event"] == "done")
+    assert done == list(range(len(points)))
