@@ -17,9 +17,10 @@ Points are the Cartesian product of the axes (the first axis varies fastest).
 - ``up`` / ``down``: along the first axis in increasing / decreasing order, each point
   continues from the state the previous point ended in (one chain per combination of
   the other axes), so the first axis must be an FMU input. The first point of an
-  ``up`` chain starts from rest; the first point of a ``down`` chain continues from
-  the last point of the ``up`` chain when ``down_from`` is ``"up"`` (the wind-tunnel
-  protocol: speed raised, then lowered), from rest otherwise.
+  ``up`` chain starts from rest. With ``down_from = "up"`` (the wind-tunnel protocol:
+  speed raised, then lowered) the ``down`` chain continues from the last point of the
+  ``up`` chain and starts at the next lower value (the top value is that point);
+  with ``"rest"`` it starts from rest at the top value.
 
 Each point gets a global ``index`` (the order of the results), and ``after``: the
 index of the point whose state it continues from, or None.
@@ -96,6 +97,8 @@ def _expand_sweep(sweep: dict, first_index: int) -> list[dict]:
             fixed = {n: v for (n, _), v in zip(others, combo)}
             order = sorted(first[1], reverse=(s == "down"))
             after = up_last.get(combo) if (s == "down" and down_from == "up") else None
+            if after is not None:
+                order = order[1:]  # the top value is the up chain's last point already
             for position, value in enumerate(order):
                 start = "rest" if after is None else "previous"
                 last = position + 1 == len(order)

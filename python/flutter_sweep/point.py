@@ -258,7 +258,7 @@ def run_point(archive: FmuArchive, point: dict, previous: dict | None = None, pr
             t0 = previous["state_time"]
             for name, value in point["values"].items():
                 instance.set_value(name, value)  # inputs only (the plan checks that)
-        _simulate(instance, point, settings, t0, result, report)
+        _simulate(instance, point, settings, t0, result, report, None if previous is None else previous["state"])
     except Exception as e:  # an fmi2Error or a bug: recorded, the sweep goes on
         log = instance.messages() if instance is not None else ""
         result["status"] = "error"
@@ -271,7 +271,10 @@ def run_point(archive: FmuArchive, point: dict, previous: dict | None = None, pr
     return result
 
 
-def _simulate(instance: _Instance, point: dict, settings: Settings, t0: float, result: dict, report) -> None:
+def _simulate(instance, point, settings, t0, result, report, previous_state=None) -> None:
+    """Steps ``instance`` from ``t0`` until the point settles, is discarded or reaches
+    ``settings.max_time``, filling ``result``; ``previous_state``: the state blob it
+    started from (None from rest)."""
     from fmpy.fmi1 import FMICallException
 
     slave = instance.slave
@@ -328,9 +331,14 @@ def _simulate(instance: _Instance, point: dict, settings: Settings, t0: float, r
     if keep_state:
         if status == "ok":
             result["state"], result["state_time"] = instance.serialized_state(), t
-        elif checkpoint is not None:
-            result["state"], result["state_time"] = checkpoint
-            result["message"] += f" (the chain continues from this point's state at t = {checkpoint[1]:.6g} s)"
+        else:
+            # the chain goes on from the last good state: this point's last window
+            # boundary, else the state this point started from
+            if checkpoint is None and previous_state is not None:
+                checkpoint = (previous_state, t0)
+            if checkpoint is not None:
+                result["state"], result["state_time"] = checkpoint
+                result["message"] += f" (the chain continues from the state at t = {checkpoint[1]:.6g} s)"
 
 
 def _stats(times: list, rows: list) -> dict:

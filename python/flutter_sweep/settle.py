@@ -39,7 +39,7 @@ class Settings:
 
     step: float = 1e-3
     """FMI communication step h (the sampling interval of the recorded outputs)."""
-    window: float = 0.25
+    window: float = 0.3
     """Length W of a settling window (rounded to a whole number of steps)."""
     tolerance: float = 0.02
     """Relative change of the RMS values between two windows that counts as settled."""

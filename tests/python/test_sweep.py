@@ -45,7 +45,7 @@ def test_plan_chains_and_independent_points():
     up = [p for p in points if p["series"] == "up"]
     down = [p for p in points if p["series"] == "down"]
     assert [p["values"]["flow_speed"] for p in up] == [5, 7, 9]
-    assert [p["values"]["flow_speed"] for p in down] == [9, 7, 5]
+    assert [p["values"]["flow_speed"] for p in down] == [7, 5], "the top speed is the up chain's last point"
     assert up[0]["start"] == "rest" and up[0]["after"] is None
     assert [p["after"] for p in up[1:]] == [up[0]["index"], up[1]["index"]]
     assert down[0]["after"] == up[-1]["index"], "the down sweep continues from the top of the up sweep"

@@ -9,7 +9,10 @@ use clap::{Args, Parser, Subcommand};
 
 mod fmu;
 mod libclang;
+mod paper;
+mod plots;
 mod run;
+mod sweep;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "FlutterHarvester build, test and packaging tasks")]
@@ -31,6 +34,12 @@ enum Task {
     Fmu,
     /// Builds the FMU and simulates it through its FMI interface: CSV, PNG, summary.
     Run(run::RunArgs),
+    /// Flow-speed (up/down/from rest), load and parameter sweeps through the FMU, on a
+    /// Dask LocalCluster, a Dask cluster or serially: CSV, traces, PNG figures.
+    Sweep(sweep::SweepArgs),
+    /// The paper's Fig. 8 and Fig. 9 and optimum load, regenerated: PNGs and
+    /// target/paper/report.md.
+    Paper(paper::PaperArgs),
 }
 
 /// Shared by `run` and the packager's reference run.
@@ -60,6 +69,8 @@ fn main() -> ExitCode {
         Task::Codegen => codegen(),
         Task::Fmu => fmu::build().map(drop),
         Task::Run(args) => run::run(&args),
+        Task::Sweep(args) => sweep::run(&args),
+        Task::Paper(args) => paper::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -167,10 +178,13 @@ fn test() -> Result<(), String> {
     Ok(())
 }
 
-/// The Python packages of the fmpy bench.
-const PYTHON_REQUIREMENTS: &[&str] = &["fmpy", "pytest", "fmu-manipulation-toolbox"];
+/// The Python packages of the fmpy bench and of the sweeps (`python/flutter_sweep`).
+const PYTHON_REQUIREMENTS: &[&str] = &["fmpy", "pytest", "fmu-manipulation-toolbox", "dask[distributed]"];
 
-fn python_tests(fmu: &Path) -> Result<(), String> {
+/// The project's Python environment `target/venv` with [`PYTHON_REQUIREMENTS`]
+/// (created or updated when the marker file does not list exactly them); returns
+/// its interpreter.
+pub fn python_venv() -> Result<PathBuf, String> {
     let venv = target_dir().join("venv");
     let python = venv.join("bin").join("python");
     let marker = venv.join(".flutter-harvester-requirements");
@@ -180,19 +194,30 @@ fn python_tests(fmu: &Path) -> Result<(), String> {
             run_cmd("python3 -m venv target/venv", Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
         }
         run_cmd(
-            "pip install (fmpy bench)",
+            "pip install (fmpy bench, Dask sweeps)",
             Command::new(&python).args(["-m", "pip", "install", "--quiet"]).args(PYTHON_REQUIREMENTS),
         )?;
         std::fs::write(&marker, wanted).map_err(|e| e.to_string())?;
     } else {
         eprintln!("\n==> reusing target/venv");
     }
+    Ok(python)
+}
+
+/// `PATH` with the venv's `bin` first (for the tools pip installs there).
+pub fn venv_path(python: &Path) -> String {
+    let bin = python.parent().expect("python lives in bin/");
+    format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default())
+}
+
+fn python_tests(fmu: &Path) -> Result<(), String> {
+    let python = python_venv()?;
     eprintln!("\n==> pytest tests/python");
     let status = Command::new(&python)
         .args(["-m", "pytest", "-v", "tests/python"])
         .current_dir(root())
         .env("FLUTTER_HARVESTER_FMU", fmu)
-        .env("PATH", format!("{}:{}", venv.join("bin").display(), std::env::var("PATH").unwrap_or_default()))
+        .env("PATH", venv_path(&python))
         .status()
         .map_err(|e| format!("pytest: cannot start: {e}"))?;
     match status.code() {

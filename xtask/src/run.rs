@@ -121,23 +121,28 @@ pub fn write_csv(path: &Path, rows: &Rows) -> Result<(), String> {
     f.flush().map_err(io)
 }
 
-fn plot(path: &Path, rows: &Rows, title: &str) -> Result<(), String> {
-    use plotters::prelude::*;
-    let font = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"]
-        .iter()
-        .find_map(|p| std::fs::read(p).ok());
-    let text = match font {
-        Some(bytes) => {
+/// Registers DejaVu Sans as plotters' "sans-serif" (once per process); false when no
+/// such font is installed (the plots are then drawn without text).
+pub fn fonts() -> bool {
+    static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *REGISTERED.get_or_init(|| {
+        let font = ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"]
+            .iter()
+            .find_map(|p| std::fs::read(p).ok());
+        font.is_some_and(|bytes| {
             plotters::style::register_font(
                 "sans-serif",
-                FontStyle::Normal,
+                plotters::style::FontStyle::Normal,
                 Box::leak(bytes.into_boxed_slice()),
             )
-            .map_err(|_| "invalid font")?;
-            true
-        }
-        None => false,
-    };
+            .is_ok()
+        })
+    })
+}
+
+fn plot(path: &Path, rows: &Rows, title: &str) -> Result<(), String> {
+    use plotters::prelude::*;
+    let text = fonts();
     let e = |e: &dyn std::fmt::Display| e.to_string();
     let root = BitMapBackend::new(path, (1200, 900)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| e(&x))?;

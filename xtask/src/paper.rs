@@ -1,0 +1,450 @@
+//! `cargo xtask paper`: the paper's Figs. 8 and 9 and its optimum load, regenerated
+//! through the FMU, with a markdown report of the numbers.
+//!
+//! One run of `python -m flutter_sweep` (one Dask session) holds three sweeps:
+//! - `fig8`: preset free_vibration (with the discretisation of `--preset`), released
+//!   from the 0.04 m static tip deflection, a fixed simulated time, no settling;
+//! - `fig9`: flow speeds, up and down chains and from rest (Fig. 9 a–c);
+//! - `load`: load resistances at one flow speed, from rest (mean power against R,
+//!   with 1/(ωC^S)).
+//!
+//! Everything in the report is computed from that run's files; nothing is stored.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use serde_json::json;
+
+use crate::plots::{self, LoadOptimum};
+use crate::sweep::{self, Execution, Point, Settling, Sweep};
+use crate::target_dir;
+
+#[derive(Args, Debug)]
+pub struct PaperArgs {
+    /// Preset of the flutter runs: paper (Tables 2–3: ~3–4 min of wall time per
+    /// simulated second per point) or coarse (minutes for the whole command).
+    #[arg(long, default_value = "paper")]
+    pub preset: String,
+    /// Fewer points and shorter runs: checks the pipeline, is not the reproduction.
+    #[arg(long)]
+    pub quick: bool,
+    /// Flow speeds \[m/s\], START:STOP:COUNT or V1,V2,… (default 6:20:8; quick 10:16:4).
+    #[arg(long)]
+    pub speeds: Option<String>,
+    /// Load resistances \[Ohm\] (default 1e5:1e9:9:log; quick 1e5:1e9:5:log).
+    #[arg(long)]
+    pub loads: Option<String>,
+    /// Flow speed of the load sweep \[m/s\] (default: the preset's fluid.flow_speed).
+    #[arg(long)]
+    pub load_speed: Option<f64>,
+    /// Simulated time of the free-vibration run \[s\] (default 1; quick 0.5).
+    #[arg(long)]
+    pub free_vibration_time: Option<f64>,
+    /// Longest simulated time of a flutter point \[s\] (default 3; quick 1.2).
+    #[arg(long)]
+    pub max_time: Option<f64>,
+    /// Settling window \[s\] (default 0.3).
+    #[arg(long)]
+    pub window: Option<f64>,
+    #[command(flatten)]
+    pub execution: Execution,
+    /// Output directory (default: target/paper).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// RMS tip displacement above which a point counts as fluttering: 10× the floor of
+/// the settling criterion (below the floor the beam counts as at rest).
+fn flutter_threshold(s: &Settling) -> f64 {
+    10.0 * s.floor_displacement
+}
+
+pub fn run(args: &PaperArgs) -> Result<(), String> {
+    if args.preset == "free_vibration" {
+        return Err("--preset is the preset of the flutter runs (paper or coarse)".into());
+    }
+    let base = flutter_harvester::presets::preset(&args.preset).ok_or_else(|| {
+        format!("unknown preset {}; known: {}", args.preset, flutter_harvester::presets::names())
+    })?;
+    let q = args.quick;
+    let speeds = args.speeds.clone().unwrap_or_else(|| if q { "10:16:4" } else { "6:20:8" }.into());
+    let loads =
+        args.loads.clone().unwrap_or_else(|| if q { "1e5:1e9:5:log" } else { "1e5:1e9:9:log" }.into());
+    let load_speed = args.load_speed.unwrap_or(base.fluid.flow_speed);
+    let fv_time = args.free_vibration_time.unwrap_or(if q { 0.5 } else { 1.0 });
+    let settling = Settling {
+        max_time: args.max_time.unwrap_or(if q { 1.2 } else { Settling::DEFAULT.max_time }),
+        window: args.window.unwrap_or(Settling::DEFAULT.window),
+        ..Settling::DEFAULT
+    };
+    let mut fv_settings = Settling { max_time: fv_time, window: fv_time, ..Settling::DEFAULT }.to_json();
+    fv_settings["settle"] = json!(false);
+    let discretisation = sweep::differences_from_paper(&args.preset);
+    let fig8 =
+        Sweep::new("fig8", "free_vibration", discretisation, Vec::new(), vec!["rest".into()], fv_settings)?;
+    let fig9 = Sweep::new(
+        "fig9",
+        &args.preset,
+        Vec::new(),
+        vec![sweep::parse_axis(&format!("flow_speed={speeds}"))?],
+        vec!["up".into(), "down".into(), "rest".into()],
+        settling.to_json(),
+    )?;
+    let load = Sweep::new(
+        "load",
+        &args.preset,
+        vec![("flow_speed".into(), json!(load_speed))],
+        vec![sweep::parse_axis(&format!("load_resistance={loads}"))?],
+        vec!["rest".into()],
+        settling.to_json(),
+    )?;
+    let out = args.out.clone().unwrap_or_else(|| target_dir().join("paper"));
+    let sweeps = [fig8, fig9, load];
+    let outcome = sweep::execute(&sweeps, &args.execution, &out)?;
+    let of =
+        |name: &str| -> Vec<Point> { outcome.points.iter().filter(|p| p.sweep == name).cloned().collect() };
+
+    let trace = read_trace(&out.join(of("fig8").first().map(|p| p.trace.clone()).unwrap_or_default()))?;
+    let title = |what: &str| format!("FlutterHarvester, {what}, preset {}", args.preset);
+    plots::fig8(&out.join("fig8.png"), &trace, &title("free vibration (Fig. 8)"))?;
+    sweep::plot_sweep(&sweeps[1], &outcome.points, &out, &title("flow-speed sweep (Fig. 9)"))?;
+    sweep::plot_sweep(
+        &sweeps[2],
+        &outcome.points,
+        &out,
+        &title(&format!("load sweep at U = {load_speed} m/s")),
+    )?;
+
+    let report = report(args, &sweeps, &outcome, &trace, &settling, load_speed);
+    let path = out.join("report.md");
+    std::fs::write(&path, &report).map_err(|e| format!("{}: {e}", path.display()))?;
+    for (s, axis) in sweeps.iter().zip(["-", "flow_speed", "load_resistance"]) {
+        println!("{}:\n{}", s.name, sweep::table(&of(&s.name), axis));
+    }
+    println!(
+        "wrote {} (figures fig8.png, fig9_fig9.png, load_power_vs_load.png; CSVs, traces/)",
+        path.display()
+    );
+    Ok(())
+}
+
+fn read_trace(path: &Path) -> Result<Vec<(f64, f64, f64)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut rows = Vec::new();
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
+        if v.len() >= 3 {
+            rows.push((v[0], v[1], v[2]));
+        }
+    }
+    Ok(rows)
+}
+
+/// What Fig. 8's trace says: frequency, damping, voltage amplitude and phase.
+struct FreeVibration {
+    frequency: f64,
+    periods: usize,
+    zeta: f64,
+    x0: f64,
+    v_max: f64,
+    phase_deg: f64,
+}
+
+fn free_vibration(trace: &[(f64, f64, f64)]) -> FreeVibration {
+    let n = trace.len();
+    let mean = trace.iter().map(|r| r.1).sum::<f64>() / n.max(1) as f64;
+    let y: Vec<f64> = trace.iter().map(|r| r.1 - mean).collect();
+    let mut crossings = Vec::new();
+    for i in 1..n {
+        if y[i - 1] < 0.0 && y[i] >= 0.0 {
+            crossings.push(trace[i - 1].0 + (trace[i].0 - trace[i - 1].0) * (-y[i - 1]) / (y[i] - y[i - 1]));
+        }
+    }
+    let (frequency, periods) = if crossings.len() >= 2 {
+        let p = crossings.len() - 1;
+        (p as f64 / (crossings[p] - crossings[0]), p)
+    } else {
+        (f64::NAN, 0)
+    };
+    // positive peaks of the displacement, then the mean logarithmic decrement
+    let peaks: Vec<f64> = (1..n.saturating_sub(1))
+        .filter(|&i| trace[i].1 > 0.0 && trace[i].1 >= trace[i - 1].1 && trace[i].1 > trace[i + 1].1)
+        .map(|i| trace[i].1)
+        .collect();
+    let zeta = if peaks.len() >= 2 {
+        let delta = (peaks[0] / peaks[peaks.len() - 1]).ln() / (peaks.len() - 1) as f64;
+        delta / (4.0 * std::f64::consts::PI.powi(2) + delta * delta).sqrt()
+    } else {
+        f64::NAN
+    };
+    // phase of the voltage relative to the displacement at the measured frequency,
+    // over the whole periods between the first and last crossing
+    let omega = 2.0 * std::f64::consts::PI * frequency;
+    let (mut xr, mut xi, mut vr, mut vi) = (0.0, 0.0, 0.0, 0.0);
+    if periods > 0 {
+        for r in trace.iter().filter(|r| r.0 >= crossings[0] && r.0 <= crossings[periods]) {
+            let (s, c) = (omega * r.0).sin_cos();
+            xr += (r.1 - mean) * c;
+            xi -= (r.1 - mean) * s;
+            vr += r.2 * c;
+            vi -= r.2 * s;
+        }
+    }
+    let mut phase = (vi.atan2(vr) - xi.atan2(xr)).to_degrees();
+    while phase > 180.0 {
+        phase -= 360.0;
+    }
+    while phase <= -180.0 {
+        phase += 360.0;
+    }
+    FreeVibration {
+        frequency,
+        periods,
+        zeta,
+        x0: trace.first().map_or(f64::NAN, |r| r.1),
+        v_max: trace.iter().map(|r| r.2.abs()).fold(0.0, f64::max),
+        phase_deg: if periods > 0 { phase } else { f64::NAN },
+    }
+}
+
+/// The flutter onset of a series sorted by speed: the last speed below the first
+/// fluttering one, that one, and an estimate between them from a Hopf fit
+/// (amplitude² linear in U through the first two fluttering points).
+fn onset(points: &[&Point], threshold: f64) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let flutters = |p: &Point| p.rms_tip_displacement > threshold;
+    let Some(k) = points.iter().position(|p| flutters(p)) else {
+        return (points.last().map(|p| p.x("flow_speed")), None, None);
+    };
+    let above = points[k].x("flow_speed");
+    let below = (k > 0).then(|| points[k - 1].x("flow_speed"));
+    let estimate = below.map(|b| {
+        let fit = points.get(k + 1).filter(|p| flutters(p)).and_then(|p| {
+            let (u0, a0) = (above, points[k].rms_tip_displacement.powi(2));
+            let (u1, a1) = (p.x("flow_speed"), p.rms_tip_displacement.powi(2));
+            (a1 > a0).then(|| u0 - a0 * (u1 - u0) / (a1 - a0))
+        });
+        fit.filter(|u| *u >= b && *u <= above).unwrap_or(0.5 * (b + above))
+    });
+    (below, Some(above), estimate)
+}
+
+fn num(x: f64, digits: usize) -> String {
+    if x.is_finite() { format!("{x:.digits$e}") } else { "–".into() }
+}
+
+fn report(
+    args: &PaperArgs,
+    sweeps: &[Sweep; 3],
+    outcome: &sweep::Outcome,
+    trace: &[(f64, f64, f64)],
+    settling: &Settling,
+    load_speed: f64,
+) -> String {
+    let mut r = String::new();
+    let points = &outcome.points;
+    let of = |name: &str| -> Vec<&Point> { points.iter().filter(|p| p.sweep == name).collect() };
+    let _ = writeln!(r, "# FlutterHarvester against Mukogawa et al. (Figs. 8–9)\n");
+    let _ = writeln!(
+        r,
+        "Generated by `cargo xtask paper --preset {}{}` ({} points, {:.0} s of wall time, {}). Every number \
+         below comes from this run's files in `{}`; rerun the command to regenerate them.\n",
+        args.preset,
+        if args.quick { " --quick" } else { "" },
+        points.len(),
+        outcome.wall_time,
+        outcome.mode,
+        outcome.out.display()
+    );
+    if args.quick {
+        let _ = writeln!(
+            r,
+            "**Quick run**: few points, short runs. It checks the pipeline; it is not the reproduction of the paper.\n"
+        );
+    }
+    if args.preset != "paper" {
+        let _ = writeln!(
+            r,
+            "**Preset `{}`**: not the paper's discretisation (Table 3: 13 elements, 52 × 14 panels, Δt = 1e-4 s); \
+             its numbers are not the paper reproduction.\n",
+            args.preset
+        );
+    }
+    let unsettled: Vec<&Point> = points.iter().filter(|p| p.sweep != "fig8" && !p.settled).collect();
+    if !unsettled.is_empty() {
+        let _ = writeln!(
+            r,
+            "**{} of {} sweep points did not settle** (discarded by the FMU, or still changing at the time limit); \
+             their values are those of their last window and are marked in the tables and figures.\n",
+            unsettled.len(),
+            points.iter().filter(|p| p.sweep != "fig8").count()
+        );
+    }
+    let _ = writeln!(
+        r,
+        "Settling: windows of {} s, compared once they start ≥ {} s after the point's start; settled when the RMS \
+         tip displacement and the RMS voltage of two successive windows differ by ≤ {} % (or both stay below {} m \
+         and {} V); at most {} s per point. Statistics over the whole periods of the last window; communication \
+         step {} s.\n",
+        settling.window,
+        settling.min_time,
+        100.0 * settling.tolerance,
+        settling.floor_displacement,
+        settling.floor_voltage,
+        settling.max_time,
+        settling.step
+    );
+
+    // ---- Fig. 8
+    let fv = free_vibration(trace);
+    let _ = writeln!(r, "## Free vibration (Fig. 8)\n\n![Fig. 8](fig8.png)\n");
+    let _ = writeln!(
+        r,
+        "Preset `free_vibration` with the discretisation of `{}`: released at rest from a static tip deflection of \
+         {} m (the paper applies 0.04 m at the beam's centre; the model's parameter is the tip's), still air, \
+         R = 1 MΩ, {} s.\n",
+        args.preset,
+        num(fv.x0, 3),
+        trace.last().map_or(f64::NAN, |t| t.0)
+    );
+    if let Some(p) = of("fig8").first().filter(|p| p.status != "ok") {
+        let _ = writeln!(
+            r,
+            "**The free-vibration run ended early** ({} at t = {} s): {}. The numbers below cover only the data \
+             up to then.\n",
+            p.status, p.t_end, p.message
+        );
+    }
+    let _ = writeln!(r, "| quantity | value |\n|---|---|");
+    let _ = writeln!(r, "| frequency ({} periods) | {} Hz |", fv.periods, num(fv.frequency, 4));
+    let _ = writeln!(r, "| damping ratio from the mean logarithmic decrement | {} |", num(fv.zeta, 3));
+    let _ = writeln!(r, "| largest |voltage| | {} V |", num(fv.v_max, 3));
+    let _ = writeln!(r, "| phase of the voltage relative to the tip displacement | {:.1}° |\n", fv.phase_deg);
+
+    // ---- Fig. 9
+    let fig9 = of("fig9");
+    let threshold = flutter_threshold(settling);
+    let _ = writeln!(r, "## Flow-speed sweep (Fig. 9)\n\n![Fig. 9](fig9_fig9.png)\n");
+    let _ = writeln!(
+        r,
+        "▲ increasing U, each point continued from the previous point's state (serialized FMU state); ▼ decreasing \
+         U, continued from the top of the increasing sweep; ● every point from rest with the §3.2 starting force. \
+         Hollow: not settled; ×: discarded by the FMU.\n"
+    );
+    let _ = writeln!(
+        r,
+        "| series | U [m/s] | status | settled | f [Hz] | RMS tip [mm] | RMS V [V] | mean P [µW] | t [s] | last change (tip, V) |\n|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for p in &fig9 {
+        let _ = writeln!(
+            r,
+            "| {} | {} | {} | {} | {:.3} | {:.4} | {:.4} | {:.4} | {:.3} | {:.1} %, {:.1} % |",
+            p.series,
+            p.x("flow_speed"),
+            p.status,
+            if p.settled { p.reason.clone() } else { format!("no ({})", p.reason) },
+            p.frequency,
+            1e3 * p.rms_tip_displacement,
+            p.rms_voltage,
+            1e6 * p.mean_power,
+            p.t_end,
+            100.0 * p.change_displacement,
+            100.0 * p.change_voltage
+        );
+    }
+    let _ = writeln!(r, "\nFlutter onset (RMS tip displacement > {} mm):\n", threshold * 1e3);
+    for series in ["up", "rest", "down"] {
+        let mut s: Vec<&Point> = fig9.iter().copied().filter(|p| p.series == series).collect();
+        s.sort_by(|a, b| a.x("flow_speed").total_cmp(&b.x("flow_speed")));
+        let (below, above, estimate) = onset(&s, threshold);
+        let line = match (below, above, estimate) {
+            (_, None, _) => format!("no flutter up to {} m/s", below.map_or("–".into(), |u| u.to_string())),
+            (None, Some(a), _) => format!("flutter already at the lowest speed, {a} m/s"),
+            (Some(b), Some(a), e) => format!(
+                "between {b} and {a} m/s; estimate {} m/s (amplitude² linear in U through the first two fluttering points, else the midpoint)",
+                e.map_or("–".into(), |u| format!("{u:.2}"))
+            ),
+        };
+        let what = match series {
+            "up" => "increasing U",
+            "down" => "decreasing U (where the flutter stops)",
+            _ => "from rest",
+        };
+        let _ = writeln!(r, "- {what}: {line}");
+    }
+    let errors: Vec<&&Point> = fig9.iter().filter(|p| p.status != "ok").collect();
+    for p in errors {
+        let _ = writeln!(
+            r,
+            "- point {} ({} U = {}): {}: {}",
+            p.index,
+            p.series,
+            p.x("flow_speed"),
+            p.status,
+            p.message
+        );
+    }
+
+    // ---- load
+    let load = of("load");
+    let cs = sweeps[2].capacitance();
+    let owned: Vec<Point> = load.iter().map(|p| (*p).clone()).collect();
+    let opt: Option<LoadOptimum> = plots::load_optimum(&owned, cs);
+    let _ = writeln!(
+        r,
+        "\n## Optimum load at U = {load_speed} m/s\n\n![power against load](load_power_vs_load.png)\n"
+    );
+    let _ = writeln!(
+        r,
+        "| R [Ω] | status | settled | f [Hz] | RMS V [V] | mean P [µW] |\n|---|---|---|---|---|---|"
+    );
+    for p in &load {
+        let _ = writeln!(
+            r,
+            "| {:.3e} | {} | {} | {:.3} | {:.4} | {:.4} |",
+            p.x("load_resistance"),
+            p.status,
+            if p.settled { p.reason.clone() } else { format!("no ({})", p.reason) },
+            p.frequency,
+            p.rms_voltage,
+            1e6 * p.mean_power
+        );
+    }
+    let _ = writeln!(r);
+    let _ = writeln!(
+        r,
+        "C^S = ε^S w_p l_p / h_p = {} F from the parameters (Eq. 9, C^S = N C_i).",
+        cs.map_or("–".into(), |c| num(c, 4))
+    );
+    match opt {
+        Some(o) => {
+            let _ = writeln!(
+                r,
+                "Largest mean power on the grid: {} W at R = {} Ω (parabola in log R: {} Ω), at f = {:.3} Hz; \
+                 1/(ωC^S) at that frequency = {} Ω, ratio measured / formula = {:.3}. (Only points that ended \
+                 normally count; the internal leakage r = 400 MΩ in parallel is not in the formula.)",
+                num(o.power, 4),
+                num(o.r_grid, 3),
+                num(o.r_refined, 3),
+                o.frequency,
+                num(o.r_formula, 3),
+                o.r_refined / o.r_formula
+            );
+        }
+        None => {
+            let _ = writeln!(r, "No load point ended normally: no optimum.");
+        }
+    }
+
+    // ---- run time
+    let total: f64 = points.iter().map(|p| p.wall_time).sum();
+    let _ = writeln!(
+        r,
+        "\n## Run time\n\n{:.0} s of wall time for {} points ({:.0} s summed over the points, {}).",
+        outcome.wall_time,
+        points.len(),
+        total,
+        outcome.mode
+    );
+    r
+}
