@@ -416,23 +416,48 @@ fn report(
         "C^S = ε^S w_p l_p / h_p = {} F from the parameters (Eq. 9, C^S = N C_i).",
         cs.map_or("–".into(), |c| num(c, 4))
     );
-    match opt {
+    match &opt {
         Some(o) => {
             let _ = writeln!(
                 r,
-                "Largest mean power on the grid: {} W at R = {} Ω (parabola in log R: {} Ω), at f = {:.3} Hz; \
-                 1/(ωC^S) at that frequency = {} Ω, ratio measured / formula = {:.3}. (Only points that ended \
-                 normally count; the internal leakage r = 400 MΩ in parallel is not in the formula.)",
-                num(o.power, 4),
-                num(o.r_grid, 3),
-                num(o.r_refined, 3),
-                o.frequency,
+                "1/(ωC^S) = {} Ω at f = {:.3} Hz, the frequency of the point of largest mean power{}.",
                 num(o.r_formula, 3),
-                o.r_refined / o.r_formula
+                o.frequency,
+                if o.frequency_status == "ok" {
+                    String::new()
+                } else {
+                    format!(" (a {} point: no point with status ok has a frequency)", o.frequency_status)
+                }
             );
+            match o.measured {
+                Some(m) => {
+                    let _ = writeln!(
+                        r,
+                        "Measured (points with status ok): largest mean power {} W at R = {} Ω{}; parabola in log R \
+                         through it and its neighbours: {} Ω; measured / formula = {:.3}. (The leakage r = 400 MΩ in \
+                         parallel with R is not in the formula.)",
+                        num(m.power, 4),
+                        num(m.r_grid, 3),
+                        if m.interior {
+                            ""
+                        } else {
+                            ", at the end of the grid: the optimum may lie beyond it"
+                        },
+                        num(m.r_refined, 3),
+                        m.r_refined / o.r_formula
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        r,
+                        "Fewer than three load points ended normally: no measured optimum (the others were \
+                         discarded or failed; see the table)."
+                    );
+                }
+            }
         }
         None => {
-            let _ = writeln!(r, "No load point ended normally: no optimum.");
+            let _ = writeln!(r, "No load point has a frequency: no optimum.");
         }
     }
 

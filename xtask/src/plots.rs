@@ -317,46 +317,72 @@ pub fn fig9(path: &Path, points: &[Point], title: &str) -> Result<(), String> {
     root.present().map_err(|x| x.to_string())
 }
 
-/// The optimum of a load sweep: the measured maximum of the mean power (refined by a
-/// parabola through it and its neighbours in log R) and 1/(ωC^S) at its frequency.
+/// The largest mean power of a load sweep among the points that ended normally.
 #[derive(Clone, Copy, Debug)]
-pub struct LoadOptimum {
+pub struct Measured {
     /// Load of the largest mean power on the grid \[Ω\].
     pub r_grid: f64,
-    /// Parabolic refinement in log R (the grid value at the ends of the grid) \[Ω\].
+    /// Vertex of the parabola in log R through it and its neighbours \[Ω\] (the grid
+    /// value when it is at an end of the grid).
     pub r_refined: f64,
     /// Largest mean power on the grid \[W\].
     pub power: f64,
-    /// Frequency at that point \[Hz\].
+    /// False when the largest power is at an end of the grid (the optimum may lie
+    /// beyond it).
+    pub interior: bool,
+}
+
+/// The optimum of a load sweep: measured, and R_opt ≈ 1/(ωC^S).
+#[derive(Clone, Debug)]
+pub struct LoadOptimum {
+    /// From the points with status ok, when there are at least three.
+    pub measured: Option<Measured>,
+    /// Frequency of the point of largest mean power (among the ok points if any has a
+    /// frequency, else among all points) \[Hz\].
     pub frequency: f64,
+    /// Status of that point.
+    pub frequency_status: String,
     /// 1/(ωC^S) with ω = 2π·frequency \[Ω\] (NaN without C^S or frequency).
     pub r_formula: f64,
 }
 
-/// [`LoadOptimum`] of the from-rest points of a load sweep (the ones that ended
-/// normally), or `None` with fewer than one such point.
+/// [`LoadOptimum`] of a load sweep's points; `None` when no point has a frequency.
 pub fn load_optimum(points: &[Point], capacitance: Option<f64>) -> Option<LoadOptimum> {
-    let mut pts: Vec<&Point> = points
-        .iter()
-        .filter(|p| p.status == "ok" && p.mean_power.is_finite() && p.x("load_resistance") > 0.0)
-        .collect();
-    pts.sort_by(|a, b| a.x("load_resistance").total_cmp(&b.x("load_resistance")));
-    let (k, best) = pts.iter().enumerate().max_by(|a, b| a.1.mean_power.total_cmp(&b.1.mean_power))?;
-    let r_grid = best.x("load_resistance");
-    let r_refined = if k > 0 && k + 1 < pts.len() {
-        let (x0, x1, x2) =
-            (pts[k - 1].x("load_resistance").ln(), r_grid.ln(), pts[k + 1].x("load_resistance").ln());
-        let (y0, y1, y2) = (pts[k - 1].mean_power, best.mean_power, pts[k + 1].mean_power);
-        // vertex of the parabola through the three points
-        let num = (x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0);
-        let den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
-        if den != 0.0 { (x1 - 0.5 * num / den).exp() } else { r_grid }
-    } else {
-        r_grid
+    let r = |p: &Point| p.x("load_resistance");
+    let mut ok: Vec<&Point> =
+        points.iter().filter(|p| p.status == "ok" && p.mean_power.is_finite() && r(p) > 0.0).collect();
+    ok.sort_by(|a, b| r(a).total_cmp(&r(b)));
+    let largest = |ps: &[&Point]| -> Option<(usize, f64)> {
+        ps.iter().enumerate().max_by(|a, b| a.1.mean_power.total_cmp(&b.1.mean_power)).map(|(k, p)| (k, r(p)))
     };
-    let omega = 2.0 * std::f64::consts::PI * best.frequency;
-    let r_formula = capacitance.map_or(f64::NAN, |c| 1.0 / (omega * c));
-    Some(LoadOptimum { r_grid, r_refined, power: best.mean_power, frequency: best.frequency, r_formula })
+    let measured = (ok.len() >= 3).then(|| largest(&ok)).flatten().map(|(k, r_grid)| {
+        let interior = k > 0 && k + 1 < ok.len();
+        let r_refined = if interior {
+            let (x0, x1, x2) = (r(ok[k - 1]).ln(), r_grid.ln(), r(ok[k + 1]).ln());
+            let (y0, y1, y2) = (ok[k - 1].mean_power, ok[k].mean_power, ok[k + 1].mean_power);
+            // vertex of the parabola through the three points
+            let num = (x1 - x0).powi(2) * (y1 - y2) - (x1 - x2).powi(2) * (y1 - y0);
+            let den = (x1 - x0) * (y1 - y2) - (x1 - x2) * (y1 - y0);
+            if den != 0.0 { (x1 - 0.5 * num / den).exp() } else { r_grid }
+        } else {
+            r_grid
+        };
+        Measured { r_grid, r_refined, power: ok[k].mean_power, interior }
+    });
+    let with_frequency = |ps: Vec<&Point>| -> Option<Point> {
+        ps.into_iter()
+            .filter(|p| p.frequency.is_finite() && p.mean_power.is_finite())
+            .max_by(|a, b| a.mean_power.total_cmp(&b.mean_power))
+            .cloned()
+    };
+    let at = with_frequency(ok.clone()).or_else(|| with_frequency(points.iter().collect()))?;
+    let omega = 2.0 * std::f64::consts::PI * at.frequency;
+    Some(LoadOptimum {
+        measured,
+        frequency: at.frequency,
+        frequency_status: at.status.clone(),
+        r_formula: capacitance.map_or(f64::NAN, |c| 1.0 / (omega * c)),
+    })
 }
 
 /// Mean power against the load, with R_opt ≈ 1/(ωC^S) marked.
@@ -373,15 +399,23 @@ pub fn power_vs_load(
             vlines.push((
                 opt.r_formula,
                 format!(
-                    "1/(ωC^S) = {:.3e} Ohm (f = {:.3} Hz, C^S = {:.4} nF)",
+                    "1/(ωC^S) = {:.3e} Ohm (f = {:.3} Hz{}, C^S = {:.4} nF)",
                     opt.r_formula,
                     opt.frequency,
+                    if opt.frequency_status == "ok" {
+                        String::new()
+                    } else {
+                        format!(" of a {} point", opt.frequency_status)
+                    },
                     capacitance.unwrap_or(f64::NAN) * 1e9
                 ),
                 PALETTE[3],
             ));
         }
-        vlines.push((opt.r_refined, format!("measured optimum {:.3e} Ohm", opt.r_refined), PALETTE[4]));
+        if let Some(m) = opt.measured {
+            let end = if m.interior { "" } else { ", at the end of the grid" };
+            vlines.push((m.r_refined, format!("measured optimum {:.3e} Ohm{end}", m.r_refined), PALETTE[4]));
+        }
     }
     let panel = Panel {
         caption: "mean power against load resistance",
