@@ -15,6 +15,7 @@ import json
 import os
 import platform
 import sys
+import threading
 import time
 
 from . import execute, output, plan
@@ -67,8 +68,16 @@ def main(argv=None) -> int:
     return 0
 
 
+_OUTPUT = threading.Lock()
+
+
 def _json_lines(event: dict) -> None:
-    print(json.dumps(output.json_safe(event), allow_nan=False), flush=True)
+    # events come from the main thread and from Dask's event-loop thread: one write
+    # per line, under a lock, so that lines never interleave
+    line = json.dumps(output.json_safe(event), allow_nan=False) + "\n"
+    with _OUTPUT:
+        sys.stdout.write(line)
+        sys.stdout.flush()
 
 
 class _TextProgress:
@@ -79,13 +88,16 @@ class _TextProgress:
     def __call__(self, event: dict) -> None:
         if event["event"] == "done":
             self.done += 1
-            print(
-                f"[{self.done}/{self.n}] point {event['index']}: {event['status']}"
-                f"{' (settled)' if event['settled'] else ''}, {event['wall_time']:.1f} s",
-                file=sys.stderr,
+            line = (
+                f"[{self.done}/{self.n}] point {event['index']} {event['series']} {event['values']}: "
+                f"{event['status']}{' (settled)' if event['settled'] else ''}, {event['wall_time']:.1f} s"
             )
         elif event["event"] == "progress":
-            print(f"  point {event['index']}: t = {event['t']:.3f} / {event['t_max']:g} s", file=sys.stderr)
+            line = f"  point {event['index']}: t = {event['t']:.3f} / {event['t_max']:g} s"
+        else:
+            return
+        with _OUTPUT:
+            print(line, file=sys.stderr, flush=True)
 
 
 if __name__ == "__main__":

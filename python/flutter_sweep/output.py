@@ -1,5 +1,13 @@
 """Writing a sweep's results: ``results.json`` (everything but the FMU states), one CSV
-per sweep (one row per point, in plan order) and one trace CSV per point."""
+per sweep (one row per point, in plan order) and one trace CSV per point.
+
+CSV columns: the axis values, then ``status`` (ok, discard, error, skipped),
+``settled``, ``reason`` (steady, at rest, max time, fixed duration, discard),
+``start`` (rest, previous), the point's simulated interval ``t_start``-``t_end``, the
+whole periods of its last window (``window_start``-``window_end``, ``periods``), the
+statistics over them, ``change_displacement`` / ``change_voltage`` (signed relative
+change of the RMS values between the last two windows: > 0 while growing),
+``wall_time`` [s], the trace file and the FMU's ``message``."""
 
 from __future__ import annotations
 

@@ -119,8 +119,9 @@ def window_stats(t: np.ndarray, x: np.ndarray, v: np.ndarray, p: np.ndarray) -> 
 
 
 def relative_change(new: float, old: float) -> float:
+    """(new - old) / max(|new|, |old|): positive while an amplitude grows."""
     scale = max(abs(new), abs(old))
-    return abs(new - old) / scale if scale > 0 else 0.0
+    return (new - old) / scale if scale > 0 else 0.0
 
 
 def is_settled(new: dict, old: dict, s: Settings) -> tuple[bool, str]:
@@ -130,7 +131,7 @@ def is_settled(new: dict, old: dict, s: Settings) -> tuple[bool, str]:
         a, b = new[key], old[key]
         if max(a, b) <= floor:
             reasons.append("at rest")
-        elif relative_change(a, b) <= s.tolerance:
+        elif abs(relative_change(a, b)) <= s.tolerance:
             reasons.append("steady")
         else:
             return False, ""

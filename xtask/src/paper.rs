@@ -208,25 +208,53 @@ fn free_vibration(trace: &[(f64, f64, f64)]) -> FreeVibration {
     }
 }
 
+/// Whether a point flutters: its RMS tip displacement is above `threshold`, or it
+/// ended normally without settling while its amplitude still grew by more than the
+/// settling tolerance per window (an unstable point that had not reached its limit
+/// cycle yet).
+fn flutters(p: &Point, threshold: f64, tolerance: f64) -> bool {
+    p.rms_tip_displacement > threshold
+        || (p.status == "ok" && !p.settled && p.change_displacement > tolerance)
+}
+
 /// The flutter onset of a series sorted by speed: the last speed below the first
 /// fluttering one, that one, and an estimate between them from a Hopf fit
-/// (amplitude² linear in U through the first two fluttering points).
-fn onset(points: &[&Point], threshold: f64) -> (Option<f64>, Option<f64>, Option<f64>) {
-    let flutters = |p: &Point| p.rms_tip_displacement > threshold;
-    let Some(k) = points.iter().position(|p| flutters(p)) else {
+/// (amplitude² linear in U through the first two fluttering points, when both are
+/// above the threshold; else the midpoint).
+fn onset(points: &[&Point], threshold: f64, tolerance: f64) -> (Option<f64>, Option<f64>, Option<f64>) {
+    let Some(k) = points.iter().position(|p| flutters(p, threshold, tolerance)) else {
         return (points.last().map(|p| p.x("flow_speed")), None, None);
     };
     let above = points[k].x("flow_speed");
     let below = (k > 0).then(|| points[k - 1].x("flow_speed"));
     let estimate = below.map(|b| {
-        let fit = points.get(k + 1).filter(|p| flutters(p)).and_then(|p| {
-            let (u0, a0) = (above, points[k].rms_tip_displacement.powi(2));
-            let (u1, a1) = (p.x("flow_speed"), p.rms_tip_displacement.powi(2));
-            (a1 > a0).then(|| u0 - a0 * (u1 - u0) / (a1 - a0))
-        });
+        let fit = points
+            .get(k + 1)
+            .filter(|p| points[k].rms_tip_displacement > threshold && p.rms_tip_displacement > threshold)
+            .and_then(|p| {
+                let (u0, a0) = (above, points[k].rms_tip_displacement.powi(2));
+                let (u1, a1) = (p.x("flow_speed"), p.rms_tip_displacement.powi(2));
+                (a1 > a0).then(|| u0 - a0 * (u1 - u0) / (a1 - a0))
+            });
         fit.filter(|u| *u >= b && *u <= above).unwrap_or(0.5 * (b + above))
     });
     (below, Some(above), estimate)
+}
+
+/// A number with four significant digits (scientific below 1e-2 or from 1e5), or –.
+fn sig(x: f64) -> String {
+    if !x.is_finite() {
+        "–".into()
+    } else if x != 0.0 && (x.abs() < 1e-2 || x.abs() >= 1e5) {
+        format!("{x:.3e}")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
+/// A relative change as a signed percentage, or –.
+fn pct(x: f64) -> String {
+    if x.is_finite() { format!("{:+.1} %", 100.0 * x) } else { "–".into() }
 }
 
 fn num(x: f64, digits: usize) -> String {
@@ -318,8 +346,9 @@ fn report(
     let _ = writeln!(r, "| quantity | value |\n|---|---|");
     let _ = writeln!(r, "| frequency ({} periods) | {} Hz |", fv.periods, num(fv.frequency, 4));
     let _ = writeln!(r, "| damping ratio from the mean logarithmic decrement | {} |", num(fv.zeta, 3));
-    let _ = writeln!(r, "| largest |voltage| | {} V |", num(fv.v_max, 3));
-    let _ = writeln!(r, "| phase of the voltage relative to the tip displacement | {:.1}° |\n", fv.phase_deg);
+    let _ = writeln!(r, "| largest absolute voltage | {} V |", num(fv.v_max, 3));
+    let phase = if fv.phase_deg.is_finite() { format!("{:.1}°", fv.phase_deg) } else { "–".into() };
+    let _ = writeln!(r, "| phase of the voltage relative to the tip displacement | {phase} |\n");
 
     // ---- Fig. 9
     let fig9 = of("fig9");
@@ -329,7 +358,7 @@ fn report(
         r,
         "▲ increasing U, each point continued from the previous point's state (serialized FMU state); ▼ decreasing \
          U, continued from the top of the increasing sweep; ● every point from rest with the §3.2 starting force. \
-         Hollow: not settled; ×: discarded by the FMU.\n"
+         Hollow: not settled; ×: discarded by the FMU. Last change: signed relative change of the RMS values between the last two windows.\n"
     );
     let _ = writeln!(
         r,
@@ -338,30 +367,41 @@ fn report(
     for p in &fig9 {
         let _ = writeln!(
             r,
-            "| {} | {} | {} | {} | {:.3} | {:.4} | {:.4} | {:.4} | {:.3} | {:.1} %, {:.1} % |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {}, {} |",
             p.series,
             p.x("flow_speed"),
             p.status,
             if p.settled { p.reason.clone() } else { format!("no ({})", p.reason) },
-            p.frequency,
-            1e3 * p.rms_tip_displacement,
-            p.rms_voltage,
-            1e6 * p.mean_power,
+            sig(p.frequency),
+            sig(1e3 * p.rms_tip_displacement),
+            sig(p.rms_voltage),
+            sig(1e6 * p.mean_power),
             p.t_end,
-            100.0 * p.change_displacement,
-            100.0 * p.change_voltage
+            pct(p.change_displacement),
+            pct(p.change_voltage)
         );
     }
-    let _ = writeln!(r, "\nFlutter onset (RMS tip displacement > {} mm):\n", threshold * 1e3);
+    let _ = writeln!(
+        r,
+        "\nFlutter onset. A point flutters when its RMS tip displacement exceeds {} mm, or when it had not settled \
+         and its amplitude still grew by more than {} % per window. Estimate: amplitude² linear in U through the \
+         first two fluttering points (both above the threshold), else the midpoint of the bracket.\n",
+        threshold * 1e3,
+        100.0 * settling.tolerance
+    );
     for series in ["up", "rest", "down"] {
         let mut s: Vec<&Point> = fig9.iter().copied().filter(|p| p.series == series).collect();
+        if s.is_empty() {
+            continue;
+        }
         s.sort_by(|a, b| a.x("flow_speed").total_cmp(&b.x("flow_speed")));
-        let (below, above, estimate) = onset(&s, threshold);
-        let line = match (below, above, estimate) {
-            (_, None, _) => format!("no flutter up to {} m/s", below.map_or("–".into(), |u| u.to_string())),
+        let line = match onset(&s, threshold, settling.tolerance) {
+            (below, None, _) => {
+                format!("no flutter up to {} m/s", below.map_or("–".into(), |u| u.to_string()))
+            }
             (None, Some(a), _) => format!("flutter already at the lowest speed, {a} m/s"),
             (Some(b), Some(a), e) => format!(
-                "between {b} and {a} m/s; estimate {} m/s (amplitude² linear in U through the first two fluttering points, else the midpoint)",
+                "between {b} and {a} m/s, estimate {} m/s",
                 e.map_or("–".into(), |u| format!("{u:.2}"))
             ),
         };
@@ -401,13 +441,13 @@ fn report(
     for p in &load {
         let _ = writeln!(
             r,
-            "| {:.3e} | {} | {} | {:.3} | {:.4} | {:.4} |",
+            "| {:.3e} | {} | {} | {} | {} | {} |",
             p.x("load_resistance"),
             p.status,
             if p.settled { p.reason.clone() } else { format!("no ({})", p.reason) },
-            p.frequency,
-            p.rms_voltage,
-            1e6 * p.mean_power
+            sig(p.frequency),
+            sig(p.rms_voltage),
+            sig(1e6 * p.mean_power)
         );
     }
     let _ = writeln!(r);
