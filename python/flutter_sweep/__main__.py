@@ -23,7 +23,9 @@ from .point import FmuArchive
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flutter_sweep", description="Runs FlutterHarvester FMU sweeps serially or on Dask.")
+    ap = argparse.ArgumentParser(
+        prog="python -m flutter_sweep", description="Runs FlutterHarvester FMU sweeps serially or on Dask."
+    )
     ap.add_argument("spec", help="sweep specification (JSON)")
     ap.add_argument("--fmu", required=True, help="the .fmu file")
     ap.add_argument("--out", required=True, help="output directory")

@@ -7,7 +7,7 @@ import time
 import numpy as np
 import pytest
 
-from flutter_sweep import FmuArchive, execute, expand, run_point, settle
+from flutter_sweep import FmuArchive, execute, expand, settle
 
 
 def test_window_statistics_of_a_sine_with_a_harmonic():

@@ -78,7 +78,7 @@ pub struct Execution {
     #[arg(long, conflicts_with = "scheduler")]
     pub serial: bool,
     /// Address of a running Dask scheduler (tcp://host:port); its workers need Python
-    /// with fmpy and dask[distributed]. Default: a LocalCluster on this machine.
+    /// with fmpy and `dask[distributed]`. Default: a LocalCluster on this machine.
     #[arg(long)]
     pub scheduler: Option<String>,
     /// Worker processes of the LocalCluster.
