@@ -460,13 +460,13 @@ fn report(
         Some(o) => {
             let _ = writeln!(
                 r,
-                "1/(ωC^S) = {} Ω at f = {:.3} Hz, the frequency of the point of largest mean power{}.",
+                "1/(ωC^S) = {} Ω at f = {:.3} Hz, the frequency of the point of largest mean power among those that ended normally{}.",
                 num(o.r_formula, 3),
                 o.frequency,
                 if o.frequency_status == "ok" {
                     String::new()
                 } else {
-                    format!(" (a {} point: no point with status ok has a frequency)", o.frequency_status)
+                    format!(" (here a {} point: no point with status ok has a frequency)", o.frequency_status)
                 }
             );
             match o.measured {
