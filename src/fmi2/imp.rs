@@ -19,13 +19,12 @@ use super::types::*;
 use crate::model::{Model, ModelError, Phase, Physics};
 use crate::variables;
 
-/// A saved FMU state: the model's checked blob.
+/// A saved FMU state: the model's checked blob. Owned by the instance that made it
+/// (see [`Instance::states`]); the fmi2FMUstate handle is its address.
+#[derive(Debug)]
 pub struct SavedState {
-    magic: u64,
     blob: Vec<u8>,
 }
-
-const STATE_MAGIC: u64 = 0x464c_5554_5354_4154; // "FLUTSTAT"
 
 fn unsupported(what: &str) -> Result<fmi2Status, ModelError> {
     Err(ModelError::Invalid(format!("not supported by this FMU: {what}")))
@@ -41,7 +40,7 @@ pub unsafe fn instantiate<P: Physics>(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
     fmu_guid: fmi2String,
-    _resource_location: fmi2String,
+    resource_location: fmi2String,
     functions: *const fmi2CallbackFunctions,
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
@@ -87,9 +86,32 @@ pub unsafe fn instantiate<P: Physics>(
         let name = CString::new(name).ok()?;
         let inst = Instance::<P>::new(name, callbacks, logging_on != FMI2_FALSE);
         inst.log(FMI2_OK, Category::Events, "instantiated");
+        // SAFETY: null or NUL-terminated, per the FMI contract.
+        if let Some(note) = unsafe { resource_note(resource_location) } {
+            inst.log(FMI2_OK, Category::Events, &note);
+        }
         Some(Box::into_raw(Box::new(inst)) as fmi2Component)
     }));
     result.ok().flatten().unwrap_or(std::ptr::null_mut())
+}
+
+/// What to note about the resource location: this FMU has no resources, so any value
+/// (null included) is accepted and ignored; the note says so and what was odd about it.
+/// Importers such as fmpy pass the URI of a `resources` directory that does not exist.
+///
+/// # Safety
+/// `p` must be null or NUL-terminated.
+unsafe fn resource_note(p: fmi2String) -> Option<String> {
+    // SAFETY: forwarded contract.
+    let loc = unsafe { str_arg(p, "fmuResourceLocation") }.ok()?;
+    let odd = match loc.strip_prefix("file:") {
+        None => " (not a file URI)",
+        Some(path) => {
+            let path = path.trim_start_matches("//");
+            if std::path::Path::new(path).exists() { "" } else { " (does not exist)" }
+        }
+    };
+    Some(format!("fmuResourceLocation `{loc}`{odd} ignored: this FMU has no resources"))
 }
 
 /// fmi2FreeInstance.
@@ -104,8 +126,11 @@ pub unsafe fn free_instance<P: Physics>(c: fmi2Component) {
         })
     };
     if live {
-        // SAFETY: `c` came from `Box::into_raw` in `instantiate::<P>` and is freed once
-        // (its magic is now cleared, so a second free is refused by the guard).
+        // SAFETY: `c` came from `Box::into_raw` in `instantiate::<P>` and was live (the
+        // guard checked it). Its magic is now cleared, which makes a second free
+        // likely to be refused, but calling any function with a freed instance is
+        // undefined behaviour on the importer's side: nothing can check a dangling
+        // pointer. The instance's FMU states are freed with it.
         let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(c as *mut Instance<P>) })));
     }
 }
@@ -297,23 +322,38 @@ pub unsafe fn set_string<P: Physics>(
     }
 }
 
-/// Checks a saved-state pointer.
-unsafe fn saved<'a>(s: fmi2FMUstate) -> Result<&'a mut SavedState, ModelError> {
-    // SAFETY: null or a pointer from `get_fmu_state`/`deserialize_fmu_state`.
-    let s = unsafe { (s as *mut SavedState).as_mut() }
-        .ok_or_else(|| ModelError::Invalid("FMUstate is a null pointer".into()))?;
-    if s.magic != STATE_MAGIC {
-        return Err(ModelError::Invalid("FMUstate is not a live state of this FMU".into()));
-    }
-    Ok(s)
+/// The handle of a saved state.
+fn handle(s: &SavedState) -> fmi2FMUstate {
+    s as *const SavedState as fmi2FMUstate
 }
 
-fn store(slot: &mut fmi2FMUstate, blob: Vec<u8>) -> Result<(), ModelError> {
+/// The registry index of the state behind `h`: compares addresses only, so any
+/// pointer value is safe to check.
+fn find<P: Physics>(inst: &Instance<P>, h: fmi2FMUstate) -> Result<usize, ModelError> {
+    if h.is_null() {
+        return Err(ModelError::Invalid("FMUstate is a null pointer".into()));
+    }
+    inst.states.iter().position(|s| handle(s) == h).ok_or_else(|| {
+        ModelError::Invalid(
+            "FMUstate is not a live state of this instance (freed already, or from another instance)".into(),
+        )
+    })
+}
+
+/// Stores `blob` in `*slot`: a new state when the slot is null, else the state the
+/// slot holds (which must be one of this instance's).
+fn store<P: Physics>(
+    inst: &mut Instance<P>,
+    slot: &mut fmi2FMUstate,
+    blob: Vec<u8>,
+) -> Result<(), ModelError> {
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(SavedState { magic: STATE_MAGIC, blob })) as fmi2FMUstate;
+        let s = Box::new(SavedState { blob });
+        *slot = handle(&s);
+        inst.states.push(s);
     } else {
-        // SAFETY: a non-null slot holds a state from this FMU (checked by `saved`).
-        unsafe { saved(*slot) }?.blob = blob;
+        let i = find(inst, *slot)?;
+        inst.states[i].blob = blob;
     }
     Ok(())
 }
@@ -324,7 +364,8 @@ pub unsafe fn get_fmu_state<P: Physics>(c: fmi2Component, state: *mut fmi2FMUsta
     unsafe {
         guard::<P>(c, Func::GetFMUstate, |inst| {
             let slot = out_arg(state, "FMUstate")?;
-            store(slot, inst.model.save())?;
+            let blob = inst.model.save();
+            store(inst, slot, blob)?;
             inst.log(FMI2_OK, Category::Events, &format!("state saved at t = {}", inst.model.time()));
             ok()
         })
@@ -336,8 +377,11 @@ pub unsafe fn set_fmu_state<P: Physics>(c: fmi2Component, state: fmi2FMUstate) -
     // SAFETY: forwarded contract.
     unsafe {
         guard::<P>(c, Func::SetFMUstate, |inst| {
-            let s = saved(state)?;
-            inst.model.restore(&s.blob)?;
+            let i = find(inst, state)?;
+            let blob = std::mem::take(&mut inst.states[i].blob);
+            let result = inst.model.restore(&blob);
+            inst.states[i].blob = blob;
+            result?;
             inst.state = match inst.model.phase() {
                 Phase::Configuration => State::Instantiated,
                 Phase::Initialization => State::InitializationMode,
@@ -354,13 +398,13 @@ pub unsafe fn set_fmu_state<P: Physics>(c: fmi2Component, state: fmi2FMUstate) -
 pub unsafe fn free_fmu_state<P: Physics>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<P>(c, Func::FreeFMUstate, |_| {
+        guard::<P>(c, Func::FreeFMUstate, |inst| {
             let slot = out_arg(state, "FMUstate")?;
             if slot.is_null() {
                 return ok();
             }
-            saved(*slot)?.magic = 0;
-            drop(Box::from_raw(*slot as *mut SavedState));
+            let i = find(inst, *slot)?;
+            drop(inst.states.swap_remove(i));
             *slot = std::ptr::null_mut();
             ok()
         })
@@ -375,8 +419,9 @@ pub unsafe fn serialized_fmu_state_size<P: Physics>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<P>(c, Func::SerializedFMUstateSize, |_| {
-            *out_arg(size, "size")? = saved(state)?.blob.len();
+        guard::<P>(c, Func::SerializedFMUstateSize, |inst| {
+            let out = out_arg(size, "size")?;
+            *out = inst.states[find(inst, state)?].blob.len();
             ok()
         })
     }
@@ -391,8 +436,8 @@ pub unsafe fn serialize_fmu_state<P: Physics>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<P>(c, Func::SerializeFMUstate, |_| {
-            let s = saved(state)?;
+        guard::<P>(c, Func::SerializeFMUstate, |inst| {
+            let s = &inst.states[find(inst, state)?];
             if size < s.blob.len() {
                 return Err(ModelError::Invalid(format!(
                     "buffer of {size} bytes is smaller than the serialized state ({} bytes)",
@@ -416,13 +461,13 @@ pub unsafe fn deserialize_fmu_state<P: Physics>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<P>(c, Func::DeSerializeFMUstate, |_| {
+        guard::<P>(c, Func::DeSerializeFMUstate, |inst| {
             let blob = slice_arg(bytes as *const u8, size, "serializedState")?;
             if blob.is_empty() {
                 return Err(ModelError::Invalid("serialized state is empty".into()));
             }
             Model::<P>::check_blob(blob)?;
-            store(out_arg(state, "FMUstate")?, blob.to_vec())?;
+            store(inst, out_arg(state, "FMUstate")?, blob.to_vec())?;
             ok()
         })
     }

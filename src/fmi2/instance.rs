@@ -3,6 +3,7 @@
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
+use super::imp::SavedState;
 use super::states::{Func, State, describe};
 use super::types::*;
 use crate::model::{Model, ModelError, Physics};
@@ -54,6 +55,10 @@ pub struct Instance<P: Physics> {
     pub strings: Vec<CString>,
     /// Status of the last fmi2DoStep (for fmi2GetStatus(fmi2DoStepStatus)).
     pub last_step_status: fmi2Status,
+    /// The FMU states this instance handed out and has not freed yet (freed with the
+    /// instance). A handle is the address of one of these boxes: it is looked up
+    /// here, never dereferenced, so a stale, freed or foreign handle is an error.
+    pub states: Vec<Box<SavedState>>,
 }
 
 /// What a function body reports on failure.
@@ -73,13 +78,15 @@ impl<P: Physics> Instance<P> {
             model: Model::new(),
             strings: Vec::new(),
             last_step_status: FMI2_OK,
+            states: Vec::new(),
         }
     }
 
-    /// Sends `message` to the importer's logger when the category is on; errors and
-    /// fatal errors are always sent.
+    /// Sends `message` to the importer's logger when the category is on; discards,
+    /// errors and fatal errors are always sent (a non-OK status never comes without
+    /// its reason).
     pub fn log(&self, status: fmi2Status, category: Category, message: &str) {
-        let always = matches!(category, Category::Error | Category::Fatal);
+        let always = matches!(category, Category::Discard | Category::Error | Category::Fatal);
         if !(always || (self.logging_on && self.categories[category as usize])) {
             return;
         }

@@ -8,11 +8,16 @@
 //!   fmi2Error → state `Error`, panic → fmi2Fatal and an unusable instance;
 //! - [`imp`]: the functions, generic over [`crate::model::Physics`];
 //! - [`exports`]: the `#[no_mangle]` symbols, with [`crate::model::ActivePhysics`];
-//! - `import` (feature `importer`): a small safe importer for `cargo xtask run`.
+//! - `import` (feature `importer`): a small safe importer for `cargo xtask run` and
+//!   the robustness tests;
+//! - `host` (feature `importer`, and the unit tests): the importer's logger, a C
+//!   variadic function (`host_logger.c`) feeding a Rust sink.
 //!
 //! The FMI layer only talks to [`crate::model::Model`].
 
 pub mod exports;
+#[cfg(any(test, feature = "importer"))]
+pub mod host;
 pub mod imp;
 #[cfg(feature = "importer")]
 pub mod import;

@@ -3,8 +3,7 @@
 //! references, invalid values, discard, panic — driven through the C functions.
 //! They rely only on the [`Physics`] contract, not on particular numbers of the physics.
 
-use std::cell::RefCell;
-use std::ffi::{CStr, CString, c_char, c_void};
+use std::ffi::{CStr, CString, c_char};
 use std::marker::PhantomData;
 use std::mem::{align_of, offset_of, size_of};
 use std::ptr::{null, null_mut};
@@ -12,6 +11,7 @@ use std::ptr::{null, null_mut};
 use fmi_sys::fmi2 as sys;
 
 use super::exports::*;
+use super::host::LogSink;
 use super::imp;
 use super::states::Func;
 use super::types::*;
@@ -148,59 +148,15 @@ fn log_categories_match_the_model_description() {
 
 // ---- a test host -----------------------------------------------------------------
 
-type Line = (fmi2Status, String, String);
-
-#[derive(Default)]
-struct Log(RefCell<Vec<Line>>);
-
-/// The host logger, non-variadic: the FMU always calls it as (…, "%s", message).
-unsafe extern "C" fn logger6(
-    env: fmi2ComponentEnvironment,
-    _name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    arg: *const c_char,
-) {
-    let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    assert_eq!(s(format), "%s", "the FMU must log with a %s format");
-    let log = unsafe { &*(env as *const Log) };
-    log.0.borrow_mut().push((status, s(category), s(arg)));
-}
-
-fn host_callbacks(log: &Log) -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        // SAFETY: see `logger6`.
-        logger: Some(unsafe {
-            std::mem::transmute::<
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    *const c_char,
-                ),
-                unsafe extern "C" fn(
-                    fmi2ComponentEnvironment,
-                    fmi2String,
-                    fmi2Status,
-                    fmi2String,
-                    fmi2String,
-                    ...
-                ),
-            >(logger6)
-        }),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    }
+/// The host side: the shared logger sink of [`super::host`] (a C variadic logger that
+/// formats the message, as any C importer would).
+fn host_callbacks(log: &LogSink) -> fmi2CallbackFunctions {
+    log.callbacks()
 }
 
 struct Host<P: Physics> {
     c: fmi2Component,
-    log: Box<Log>,
+    log: Box<LogSink>,
     _cb: Box<fmi2CallbackFunctions>,
     _p: PhantomData<P>,
 }
@@ -211,12 +167,12 @@ fn guid() -> CString {
 
 impl<P: Physics> Host<P> {
     fn new() -> Self {
-        let log = Box::<Log>::default();
+        let log = LogSink::new();
         let cb = Box::new(host_callbacks(&log));
         let c = unsafe {
             imp::instantiate::<P>(c"test".as_ptr(), FMI2_CO_SIMULATION, guid().as_ptr(), null(), &*cb, 0, 1)
         };
-        assert!(!c.is_null(), "{:?}", log.0.borrow());
+        assert!(!c.is_null(), "{:?}", log.lines());
         Host { c, log, _cb: cb, _p: PhantomData }
     }
     fn initialized() -> Self {
@@ -227,10 +183,10 @@ impl<P: Physics> Host<P> {
         h
     }
     fn last(&self) -> String {
-        self.log.0.borrow().last().map(|l| l.2.clone()).unwrap_or_default()
+        self.log.last()
     }
     fn errors(&self) -> Vec<String> {
-        self.log.0.borrow().iter().filter(|l| l.0 >= FMI2_ERROR).map(|l| l.2.clone()).collect()
+        self.log.lines().into_iter().filter(|l| l.0 >= FMI2_ERROR).map(|l| l.2.clone()).collect()
     }
     fn set_real(&self, name: &str, x: f64) -> fmi2Status {
         let r = vr(name);
@@ -267,7 +223,7 @@ type A = ActivePhysics;
 /// Asserts `status` is fmi2Error and the last log line contains `needle`.
 #[track_caller]
 fn assert_error<P: Physics>(h: &Host<P>, status: fmi2Status, needle: &str) {
-    assert_eq!(status, FMI2_ERROR, "expected fmi2Error; log: {:?}", h.log.0.borrow());
+    assert_eq!(status, FMI2_ERROR, "expected fmi2Error; log: {:?}", h.log.lines());
     assert!(h.last().contains(needle), "log {:?} lacks {needle:?}", h.last());
     assert_eq!(h.reset(), FMI2_OK, "reset must recover from the error state");
 }
@@ -280,7 +236,7 @@ fn versions() {
 
 #[test]
 fn instantiate_rejects_bad_arguments_with_a_message() {
-    let log = Box::<Log>::default();
+    let log = LogSink::new();
     let cb = host_callbacks(&log);
     let g = guid();
     let mk = |name: *const c_char, ty, guid: *const c_char, cb: *const fmi2CallbackFunctions| unsafe {
@@ -288,13 +244,13 @@ fn instantiate_rejects_bad_arguments_with_a_message() {
     };
     assert!(mk(c"x".as_ptr(), FMI2_CO_SIMULATION, g.as_ptr(), null()).is_null(), "null callbacks");
     assert!(mk(c"x".as_ptr(), FMI2_MODEL_EXCHANGE, g.as_ptr(), &cb).is_null());
-    assert!(log.0.borrow().last().unwrap().2.contains("co-simulation only"));
+    assert!(log.lines().last().unwrap().2.contains("co-simulation only"));
     assert!(mk(c"x".as_ptr(), FMI2_CO_SIMULATION, c"{wrong}".as_ptr(), &cb).is_null());
-    assert!(log.0.borrow().last().unwrap().2.contains("GUID"));
+    assert!(log.lines().last().unwrap().2.contains("GUID"));
     assert!(mk(null(), FMI2_CO_SIMULATION, g.as_ptr(), &cb).is_null());
-    assert!(log.0.borrow().last().unwrap().2.contains("instanceName"));
+    assert!(log.lines().last().unwrap().2.contains("instanceName"));
     assert!(mk(c"x".as_ptr(), FMI2_CO_SIMULATION, null(), &cb).is_null());
-    assert!(log.0.borrow().iter().all(|l| l.0 == FMI2_ERROR && l.1 == "logStatusError"));
+    assert!(log.lines().iter().all(|l| l.0 == FMI2_ERROR && l.1 == "logStatusError"));
     // A logger is optional: a good call without one works.
     let quiet = fmi2CallbackFunctions { logger: None, ..cb };
     let c = mk(c"x".as_ptr(), FMI2_CO_SIMULATION, g.as_ptr(), &quiet);
@@ -496,16 +452,16 @@ fn status_queries() {
 fn debug_logging_switches_categories() {
     let h = Host::<A>::initialized();
     unsafe { assert_eq!(fmi2SetDebugLogging(h.c, 0, 0, null()), FMI2_OK) };
-    let n0 = h.log.0.borrow().len();
+    let n0 = h.log.lines().len();
     h.step(0.0, 1e-3);
-    assert_eq!(h.log.0.borrow().len(), n0, "nothing logged with logging off");
+    assert_eq!(h.log.lines().len(), n0, "nothing logged with logging off");
     h.step(0.5, 1e-3);
     assert_eq!(h.errors().len(), 1, "errors are logged even with logging off");
     h.reset();
     let cats = [c"logCalls".as_ptr()];
     unsafe { assert_eq!(fmi2SetDebugLogging(h.c, 1, 1, cats.as_ptr()), FMI2_OK) };
     h.set_real("flow_speed", 10.0);
-    assert_eq!(h.log.0.borrow().last().unwrap().1, "logCalls");
+    assert_eq!(h.log.lines().last().unwrap().1, "logCalls");
     assert_eq!(h.last(), "fmi2SetReal");
 }
 
@@ -637,8 +593,6 @@ impl Physics for Discards {
 #[test]
 fn discard_reports_last_successful_time_and_terminated() {
     let h = Host::<Discards>::initialized();
-    let mut st = null_mut();
-    unsafe { fmi2_get_state::<Discards>(h.c, &mut st) };
     assert_eq!(h.step(0.0, 0.04), FMI2_OK);
     assert_eq!(h.step(0.04, 0.04), FMI2_DISCARD);
     assert!(h.last().contains("the Newton iteration diverged"), "{}", h.last());
@@ -651,8 +605,11 @@ fn discard_reports_last_successful_time_and_terminated() {
     assert_eq!(b, FMI2_TRUE);
     assert_eq!(h.get_real("tip_displacement").0, FMI2_OK, "outputs readable after a discard");
     assert_eq!(h.step(0.05, 0.01), FMI2_ERROR, "no doStep in StepFailed");
-    // Restoring an earlier state makes the instance usable again.
+    // Restoring an earlier state makes the instance usable again (FMU states belong
+    // to the instance that made them).
     let h = Host::<Discards>::initialized();
+    let mut st = null_mut();
+    unsafe { fmi2_get_state::<Discards>(h.c, &mut st) };
     assert_eq!(h.step(0.0, 0.06), FMI2_DISCARD);
     unsafe {
         assert_eq!(imp::set_fmu_state::<Discards>(h.c, st), FMI2_OK);
@@ -691,7 +648,7 @@ impl Physics for Panics {
 fn a_panic_is_fatal_and_leaves_the_instance_unusable() {
     let h = Host::<Panics>::initialized();
     assert_eq!(h.step(0.0, 1e-3), FMI2_FATAL);
-    let lines = h.log.0.borrow().clone();
+    let lines = h.log.lines().clone();
     let fatal = lines.iter().find(|l| l.0 == FMI2_FATAL).expect("fatal logged");
     assert_eq!(fatal.1, "logStatusFatal");
     assert!(fatal.2.contains("index out of bounds in the wake"));
@@ -708,4 +665,37 @@ fn table_drives_every_guarded_function() {
         assert_eq!(*mask == 0, f.model_exchange_only(), "{name}");
     }
     assert_eq!(Func::DoStep.name(), "fmi2DoStep");
+}
+
+/// The host logger formats like printf: a message that reached it as the format
+/// would turn `%n` into a write through a garbage pointer.
+#[test]
+fn regression_log_messages_with_percent_signs_are_passed_verbatim() {
+    let h = Host::<A>::new();
+    assert_error(&h, h.set_string("preset", "%s%n%d%%"), "unknown preset `%s%n%d%%`");
+}
+
+/// FMU state handles are looked up in the instance's registry, never dereferenced:
+/// a freed, stale or foreign handle is an fmi2Error with a message.
+#[test]
+fn regression_stale_and_foreign_fmu_state_handles_are_errors() {
+    let h = Host::<A>::initialized();
+    let other = Host::<A>::initialized();
+    let (mut st, mut size) = (null_mut(), 0usize);
+    unsafe {
+        assert_eq!(fmi2GetFMUstate(h.c, &mut st), FMI2_OK);
+        let stale = st;
+        assert_error(&other, fmi2SetFMUstate(other.c, stale), "not a live state of this instance");
+        assert_eq!(fmi2FreeFMUstate(h.c, &mut st), FMI2_OK);
+        assert_error(&h, fmi2SetFMUstate(h.c, stale), "not a live state of this instance");
+        let mut again = stale;
+        assert_error(&h, fmi2FreeFMUstate(h.c, &mut again), "not a live state");
+        assert_error(&h, fmi2SerializedFMUstateSize(h.c, stale, &mut size), "not a live state");
+        let mut garbage = 0x1234usize as fmi2FMUstate;
+        assert_error(&h, fmi2GetFMUstate(h.c, &mut garbage), "not a live state");
+        // States not freed by the importer are freed with their instance (valgrind
+        // checks that nothing leaks).
+        let mut kept = null_mut();
+        assert_eq!(fmi2GetFMUstate(h.c, &mut kept), FMI2_OK);
+    }
 }
