@@ -36,7 +36,7 @@ fn bench(c: &mut Criterion) {
         [("bare", PatchConfig { length: 0.0, ..config.patch.clone() }), ("patched", config.patch.clone())]
     {
         config.patch = patch;
-        let model = BeamModel::from_config(&config);
+        let model = BeamModel::from_config(&config).unwrap();
         let state = moving_state(&model, &ga, h);
         let mut ws = Workspace::new(&model);
         let report = ga.trial_step(&model, &state, h, &mut ws).unwrap().report;

@@ -20,7 +20,7 @@ use flutter_harvester::config::{BeamConfig, PatchConfig};
 
 fn beam(elements: usize) -> BeamModel {
     let cfg = BeamConfig { elements, ..BeamConfig::paper_default() };
-    BeamModel::new(&cfg, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() })
+    BeamModel::new(&cfg, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() }).unwrap()
 }
 
 fn released(m: &BeamModel, z: f64) -> State {

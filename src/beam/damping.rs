@@ -103,7 +103,7 @@ mod tests {
     #[test]
     fn modes_are_mass_orthonormal() {
         let beam = BeamConfig { elements: 6, ..BeamConfig::paper_default() };
-        let model = BeamModel::new(&beam, &PatchConfig::paper_default());
+        let model = BeamModel::new(&beam, &PatchConfig::paper_default()).unwrap();
         let md = modes(&model);
         let m = model.mass_matrix().to_dense();
         let k = model.tangent_stiffness(&model.reference()).to_dense();
@@ -126,7 +126,8 @@ mod tests {
     fn fundamental_frequency_is_euler_bernoulli_on_a_coarse_mesh() {
         // VALIDATION-DATA.md "Beam": f₁ = 4.6932 Hz; 4 cubic elements are within 0.1 %.
         let beam = BeamConfig { elements: 4, ..BeamConfig::paper_default() };
-        let model = BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() });
+        let model =
+            BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() }).unwrap();
         let f1 = modes(&model).frequencies_hz()[0];
         assert!(((f1 - 4.6932) / 4.6932).abs() < 1e-3, "beam::damping/element: f₁ = {f1} Hz");
     }
@@ -134,7 +135,7 @@ mod tests {
     #[test]
     fn modal_ratio_config_uses_eq14() {
         let beam = BeamConfig { elements: 6, ..BeamConfig::paper_default() };
-        let model = BeamModel::new(&beam, &PatchConfig::paper_default());
+        let model = BeamModel::new(&beam, &PatchConfig::paper_default()).unwrap();
         let (a, b) = rayleigh_coefficients(&DampingConfig::ModalRatio { zeta: 0.02 }, &model);
         let w = modes(&model).omega;
         for wi in &w[..2] {

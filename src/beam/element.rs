@@ -752,7 +752,7 @@ mod tests {
         use crate::config::{BeamConfig, PatchConfig};
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig { length: 0.004, ..PatchConfig::paper_default() };
-        let f = SectionField::new(&beam, &patch);
+        let f = SectionField::new(&beam, &patch).unwrap();
         let el = CableElement::new(0.0, 0.01, &f, Curvature::Paper, 3, 0.0, 4);
         let m = el.mass_integrals();
         // ∫ρA (N₁ + N₃)² dx = ∫ρA dx.

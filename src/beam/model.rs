@@ -19,7 +19,7 @@ use super::dynamics::{SecondOrderSystem, TangentCoefficients};
 use super::element::{CableElement, Mat8, Vec8};
 use super::linalg::{BandMatrix, MatrixAdd};
 use super::mesh::{DofMap, Mesh};
-use super::section::SectionField;
+use super::section::{SectionError, SectionField};
 use super::shape;
 
 /// Sentinel of a fixed coordinate in the gather map.
@@ -96,24 +96,32 @@ impl BeamModel {
     /// The beam of the configuration without damping or loads: `beam.elements`
     /// uniform elements, the patch as a section change, end conditions, curvature
     /// and quadrature from `beam`.
-    pub fn new(beam: &BeamConfig, patch: &PatchConfig) -> Self {
+    ///
+    /// # Errors
+    /// A length that is not finite and positive, no elements, or a section that
+    /// [`SectionField::new`] rejects; the message names the parameter.
+    pub fn new(beam: &BeamConfig, patch: &PatchConfig) -> Result<Self, SectionError> {
+        if !(beam.length.is_finite() && beam.length > 0.0) || beam.elements == 0 {
+            return Err(SectionError::Mesh(format!(
+                "`beam.length` = {} m and `beam.elements` = {}: need a finite positive length and at least one element",
+                beam.length, beam.elements
+            )));
+        }
+        let sections = SectionField::new(beam, patch)?;
         let mesh = Mesh::chain(beam.length, beam.elements);
-        Self::with_mesh(
-            mesh,
-            SectionField::new(beam, patch),
-            beam.root,
-            beam.tip,
-            Discretisation::from_config(beam),
-        )
+        Ok(Self::with_mesh(mesh, sections, beam.root, beam.tip, Discretisation::from_config(beam)))
     }
 
     /// The configured harvester's beam with its Rayleigh damping
     /// ([`crate::config::DampingConfig`]; Eq. 14 for `ModalRatio`).
-    pub fn from_config(config: &HarvesterConfig) -> Self {
-        let mut m = Self::new(&config.beam, &config.patch);
+    ///
+    /// # Errors
+    /// As [`BeamModel::new`].
+    pub fn from_config(config: &HarvesterConfig) -> Result<Self, SectionError> {
+        let mut m = Self::new(&config.beam, &config.patch)?;
         let (alpha, beta) = damping::rayleigh_coefficients(&config.damping, &m);
         m.set_rayleigh(alpha, beta);
-        m
+        Ok(m)
     }
 
     /// A beam on any mesh (e.g. with hinges).
@@ -535,7 +543,7 @@ mod tests {
     fn cantilever(elements: usize) -> BeamModel {
         let beam = BeamConfig { elements, ..BeamConfig::paper_default() };
         let patch = PatchConfig { length: 0.0, ..PatchConfig::paper_default() };
-        BeamModel::new(&beam, &patch)
+        BeamModel::new(&beam, &patch).unwrap()
     }
 
     /// A strongly deformed state: the reference bent into a ~1 rad arc with 1 %
@@ -558,7 +566,7 @@ mod tests {
     fn assembled_force_and_tangent_match_finite_differences() {
         for form in [Curvature::Paper, Curvature::Exact] {
             let beam = BeamConfig { elements: 5, curvature: form, ..BeamConfig::paper_default() };
-            let m = BeamModel::new(&beam, &PatchConfig::paper_default());
+            let m = BeamModel::new(&beam, &PatchConfig::paper_default()).unwrap();
             let q = deformed(&m);
             let f = m.elastic_force(&q);
             let k = m.tangent_stiffness(&q).to_dense();
@@ -722,7 +730,7 @@ mod tests {
     fn distributed_and_tip_loads_sum_to_the_force() {
         let beam =
             BeamConfig { tip: EndCondition::Free, root: EndCondition::Free, ..BeamConfig::paper_default() };
-        let m = BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() });
+        let m = BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() }).unwrap();
         let g = m.distributed_load([0.0, 9.3e-2]);
         // Virtual rigid z-translation: δW = Σ g_z at position slots = 9.3e-2 N.
         let sum_z: f64 = m.mesh.nodes.iter().map(|n| g[m.dofs.free_index[n.position + 1].unwrap()]).sum();

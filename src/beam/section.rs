@@ -47,7 +47,123 @@ pub struct Layer {
     pub density: f64,
     /// Whether this is the piezoelectric layer.
     pub is_piezo: bool,
+    /// Which configured layer this is (names the parameters in error messages).
+    #[serde(default)]
+    pub source: LayerSource,
 }
+
+/// Which configured layer a [`Layer`] is, so that errors name the FMU parameter.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum LayerSource {
+    /// Not from the configuration.
+    #[default]
+    Unnamed,
+    /// The PET beam (`beam.*`).
+    Beam,
+    /// The patch's PET carrier (`patch.carrier_thickness`, `patch.width`, the beam's PET).
+    Carrier,
+    /// The PVDF film (`patch.pvdf_*`, `patch.width`).
+    Pvdf,
+}
+
+/// A property of a layer (for error messages).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LayerField {
+    /// Thickness \[m\].
+    Thickness,
+    /// Width \[m\].
+    Width,
+    /// Young's modulus \[Pa\].
+    YoungsModulus,
+    /// Density \[kg/m³\].
+    Density,
+}
+
+impl LayerSource {
+    /// The FMU parameter that sets `field` of this layer, if any.
+    pub fn parameter(self, field: LayerField) -> Option<&'static str> {
+        use LayerField::*;
+        Some(match (self, field) {
+            (LayerSource::Unnamed, _) => return None,
+            (LayerSource::Beam, Thickness) => "beam.thickness",
+            (LayerSource::Beam, Width) => "beam.width",
+            (LayerSource::Beam | LayerSource::Carrier, YoungsModulus) => "beam.youngs_modulus",
+            (LayerSource::Beam | LayerSource::Carrier, Density) => "beam.density",
+            (LayerSource::Carrier, Thickness) => "patch.carrier_thickness",
+            (LayerSource::Carrier | LayerSource::Pvdf, Width) => "patch.width",
+            (LayerSource::Pvdf, Thickness) => "patch.pvdf_thickness",
+            (LayerSource::Pvdf, YoungsModulus) => "patch.pvdf_youngs_modulus",
+            (LayerSource::Pvdf, Density) => "patch.pvdf_density",
+        })
+    }
+}
+
+/// Why a section (or the section field of a beam) cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SectionError {
+    /// The list of layers is empty.
+    NoLayers,
+    /// More than one layer is piezoelectric.
+    SeveralPiezoLayers,
+    /// A layer property is not finite, or not positive (density: negative).
+    BadLayer {
+        /// Index of the layer, from the bottom.
+        index: usize,
+        /// Which configured layer it is.
+        source: LayerSource,
+        /// The property.
+        field: LayerField,
+        /// Its value.
+        value: f64,
+    },
+    /// The section's stiffness or mass is not a finite positive number (overflow).
+    NotFinite(String),
+    /// The beam cannot be meshed (length or number of elements).
+    Mesh(String),
+    /// The patch does not lie on the beam.
+    PatchOutsideBeam {
+        /// Patch start \[m\].
+        start: f64,
+        /// Patch end \[m\].
+        end: f64,
+        /// Beam length \[m\].
+        length: f64,
+    },
+}
+
+impl std::fmt::Display for SectionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SectionError::NoLayers => write!(f, "beam::section: a section needs at least one layer"),
+            SectionError::SeveralPiezoLayers => {
+                write!(f, "beam::section: more than one piezoelectric layer")
+            }
+            SectionError::BadLayer { index, source, field, value } => {
+                let (what, rule) = match field {
+                    LayerField::Thickness => ("thickness", "finite and > 0"),
+                    LayerField::Width => ("width", "finite and > 0"),
+                    LayerField::YoungsModulus => ("Young's modulus", "finite and > 0"),
+                    LayerField::Density => ("density", "finite and >= 0"),
+                };
+                match source.parameter(*field) {
+                    Some(p) => {
+                        write!(f, "`{p}` = {value}: the {what} of the {source:?} layer must be {rule}")
+                    }
+                    None => write!(f, "beam::section: layer {index}: {what} = {value} must be {rule}"),
+                }
+            }
+            SectionError::NotFinite(m) => write!(f, "beam::section: {m}"),
+            SectionError::Mesh(m) => f.write_str(m),
+            SectionError::PatchOutsideBeam { start, end, length } => write!(
+                f,
+                "the patch [{start}, {end}] m (`patch.offset`, `patch.length`) does not lie on the beam \
+                 [0, {length}] m (`beam.length`)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SectionError {}
 
 /// The piezoelectric layer's geometry relative to the neutral axis (paper Eq. 9).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -78,22 +194,35 @@ pub struct Section {
 impl Section {
     /// The section of layers stacked from the bottom (first) to the top (last).
     ///
-    /// # Panics
-    /// If the list is empty, a layer has a non-positive thickness, width or modulus,
-    /// or more than one layer is piezoelectric.
-    pub fn from_layers(layers: &[Layer]) -> Self {
-        assert!(!layers.is_empty(), "beam::section: no layers");
-        assert!(
-            layers.iter().filter(|l| l.is_piezo).count() <= 1,
-            "beam::section: more than one piezo layer"
-        );
+    /// # Errors
+    /// If the list is empty, a layer's thickness, width or modulus is not finite and
+    /// positive (or its density not finite and non-negative), more than one layer is
+    /// piezoelectric, or the sums overflow.
+    pub fn from_layers(layers: &[Layer]) -> Result<Self, SectionError> {
+        if layers.is_empty() {
+            return Err(SectionError::NoLayers);
+        }
+        if layers.iter().filter(|l| l.is_piezo).count() > 1 {
+            return Err(SectionError::SeveralPiezoLayers);
+        }
+        for (index, l) in layers.iter().enumerate() {
+            let bad = |field, value| SectionError::BadLayer { index, source: l.source, field, value };
+            for (field, value) in [
+                (LayerField::Thickness, l.thickness),
+                (LayerField::Width, l.width),
+                (LayerField::YoungsModulus, l.youngs_modulus),
+            ] {
+                if !(value.is_finite() && value > 0.0) {
+                    return Err(bad(field, value));
+                }
+            }
+            if !(l.density.is_finite() && l.density >= 0.0) {
+                return Err(bad(LayerField::Density, l.density));
+            }
+        }
         let (mut rho_a, mut ea, mut ez, mut z) = (0.0, 0.0, 0.0, 0.0);
         let mut mids = Vec::with_capacity(layers.len());
         for l in layers {
-            assert!(
-                l.thickness > 0.0 && l.width > 0.0 && l.youngs_modulus > 0.0,
-                "beam::section: bad layer {l:?}"
-            );
             let zi = z + 0.5 * l.thickness;
             let eai = l.youngs_modulus * l.width * l.thickness;
             rho_a += l.density * l.width * l.thickness;
@@ -112,7 +241,12 @@ impl Section {
                 piezo = Some(PiezoLayer { z_c: d, thickness: l.thickness, width: l.width });
             }
         }
-        Self { rho_a, ea, ei, neutral_axis: zbar, piezo }
+        if ![rho_a, ea, ei, zbar].iter().all(|x| x.is_finite()) || ea <= 0.0 || ei <= 0.0 {
+            return Err(SectionError::NotFinite(format!(
+                "section properties ρA = {rho_a}, EA = {ea}, EI = {ei}, z̄ = {zbar} are not finite and positive"
+            )));
+        }
+        Ok(Self { rho_a, ea, ei, neutral_axis: zbar, piezo })
     }
 }
 
@@ -124,6 +258,7 @@ pub fn beam_layers(beam: &BeamConfig) -> Vec<Layer> {
         youngs_modulus: beam.youngs_modulus,
         density: beam.density,
         is_piezo: false,
+        source: LayerSource::Beam,
     }]
 }
 
@@ -138,6 +273,7 @@ pub fn patched_layers(beam: &BeamConfig, patch: &PatchConfig) -> Vec<Layer> {
             youngs_modulus: beam.youngs_modulus,
             density: beam.density,
             is_piezo: false,
+            source: LayerSource::Carrier,
         });
     }
     layers.push(Layer {
@@ -146,6 +282,7 @@ pub fn patched_layers(beam: &BeamConfig, patch: &PatchConfig) -> Vec<Layer> {
         youngs_modulus: patch.pvdf_youngs_modulus,
         density: patch.pvdf_density,
         is_piezo: true,
+        source: LayerSource::Pvdf,
     });
     layers
 }
@@ -167,19 +304,18 @@ pub struct SectionField {
 impl SectionField {
     /// From the configuration (Table 2): the patch from `offset` to `offset + length`.
     ///
-    /// # Panics
-    /// If the patch does not lie on the beam.
-    pub fn new(beam: &BeamConfig, patch: &PatchConfig) -> Self {
-        let bare = Section::from_layers(&beam_layers(beam));
+    /// # Errors
+    /// A layer that [`Section::from_layers`] rejects (the message names the
+    /// parameter), or a patch that does not lie on the beam.
+    pub fn new(beam: &BeamConfig, patch: &PatchConfig) -> Result<Self, SectionError> {
+        let bare = Section::from_layers(&beam_layers(beam))?;
         let (start, end) = (patch.offset, patch.offset + patch.length.max(0.0));
-        assert!(
-            start >= 0.0 && end <= beam.length * (1.0 + 1e-12),
-            "beam::section: patch [{start}, {end}] outside the beam [0, {}]",
-            beam.length
-        );
+        if !(start >= 0.0 && end.is_finite() && end <= beam.length * (1.0 + 1e-12)) {
+            return Err(SectionError::PatchOutsideBeam { start, end, length: beam.length });
+        }
         let patched =
-            if patch.length > 0.0 { Section::from_layers(&patched_layers(beam, patch)) } else { bare };
-        Self { bare, patched, start, end }
+            if patch.length > 0.0 { Section::from_layers(&patched_layers(beam, patch))? } else { bare };
+        Ok(Self { bare, patched, start, end })
     }
 
     /// Uniform section (no patch).
@@ -213,7 +349,7 @@ mod tests {
     fn patched_section_matches_hand_calculation() {
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig::paper_default();
-        let s = Section::from_layers(&patched_layers(&beam, &patch));
+        let s = Section::from_layers(&patched_layers(&beam, &patch)).unwrap();
         // EA of the layers: 5.4e9·0.06·250e-6 = 81000, 5.4e9·0.016·150e-6 = 12960,
         // 3e9·0.016·110e-6 = 5280 → 99240 N.
         let ea = 81000.0 + 12960.0 + 5280.0;
@@ -241,7 +377,7 @@ mod tests {
     #[test]
     fn bare_section_is_validation_data_row() {
         // VALIDATION-DATA.md, "Beam": EI = 4.21875e-4, ρA = 0.021, EA = 8.1e4.
-        let s = Section::from_layers(&beam_layers(&BeamConfig::paper_default()));
+        let s = Section::from_layers(&beam_layers(&BeamConfig::paper_default())).unwrap();
         assert!((s.ei - 4.21875e-4).abs() < 1e-18, "beam::section: EI {}", s.ei);
         assert!((s.rho_a - 0.021).abs() < 1e-16, "beam::section: ρA {}", s.rho_a);
         assert!((s.ea - 8.1e4).abs() < 1e-9, "beam::section: EA {}", s.ea);
@@ -253,7 +389,7 @@ mod tests {
     fn zero_length_patch_is_bare_beam() {
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig { length: 0.0, ..PatchConfig::paper_default() };
-        let f = SectionField::new(&beam, &patch);
+        let f = SectionField::new(&beam, &patch).unwrap();
         for i in 0..=20 {
             let x = beam.length * i as f64 / 20.0;
             assert_eq!(*f.at(x), f.bare, "beam::section: zero-length patch must be bare at {x}");
@@ -265,12 +401,49 @@ mod tests {
     fn patch_extent_and_breaks() {
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig { offset: 0.013, length: 0.047, ..PatchConfig::paper_default() };
-        let f = SectionField::new(&beam, &patch);
+        let f = SectionField::new(&beam, &patch).unwrap();
         assert_eq!(*f.at(0.012), f.bare);
         assert_eq!(*f.at(0.013), f.patched);
         assert_eq!(*f.at(0.0599), f.patched);
         assert_eq!(*f.at(0.0601), f.bare);
         assert_eq!(f.breaks_in(0.05, 0.07), vec![0.06]);
         assert!(f.breaks_in(0.02, 0.05).is_empty());
+    }
+
+    #[test]
+    fn regression_section_from_layers_negative_thickness_is_an_error() {
+        let beam = BeamConfig { thickness: -2.5e-4, ..BeamConfig::paper_default() };
+        let e = Section::from_layers(&beam_layers(&beam)).unwrap_err();
+        assert!(e.to_string().contains("`beam.thickness` = -0.00025"), "{e}");
+        let e = SectionField::new(&beam, &PatchConfig::paper_default()).unwrap_err();
+        assert!(e.to_string().contains("beam.thickness"), "{e}");
+    }
+
+    #[test]
+    fn regression_section_from_layers_zero_patch_width_is_an_error() {
+        // `patch.width` = 0 is within its declared range (0 with a zero-length patch is
+        // the bare beam) but a patch of positive length needs a width: this panicked.
+        let beam = BeamConfig::paper_default();
+        let patch = PatchConfig { width: 0.0, ..PatchConfig::paper_default() };
+        let e = SectionField::new(&beam, &patch).unwrap_err();
+        assert!(e.to_string().contains("`patch.width` = 0"), "{e}");
+        let bare = PatchConfig { length: 0.0, ..patch };
+        assert!(SectionField::new(&beam, &bare).is_ok(), "no patch, no width needed");
+    }
+
+    #[test]
+    fn regression_section_from_layers_rejects_nan_empty_and_two_piezo_layers() {
+        let beam = BeamConfig { youngs_modulus: f64::NAN, ..BeamConfig::paper_default() };
+        let e = Section::from_layers(&beam_layers(&beam)).unwrap_err();
+        assert!(e.to_string().contains("beam.youngs_modulus"), "{e}");
+        let beam = BeamConfig { density: -1.0, ..BeamConfig::paper_default() };
+        assert!(Section::from_layers(&beam_layers(&beam)).unwrap_err().to_string().contains("beam.density"));
+        assert_eq!(Section::from_layers(&[]), Err(SectionError::NoLayers));
+        let mut two = patched_layers(&BeamConfig::paper_default(), &PatchConfig::paper_default());
+        two[0].is_piezo = true;
+        assert_eq!(Section::from_layers(&two), Err(SectionError::SeveralPiezoLayers));
+        let outside = PatchConfig { offset: 0.1, ..PatchConfig::paper_default() };
+        let e = SectionField::new(&BeamConfig::paper_default(), &outside).unwrap_err();
+        assert!(e.to_string().contains("does not lie on the beam"), "{e}");
     }
 }

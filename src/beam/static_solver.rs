@@ -234,7 +234,7 @@ mod tests {
 
     #[test]
     fn initial_state_puts_the_tip_at_the_configured_height() {
-        let m = BeamModel::new(&BeamConfig { elements: 6, ..BeamConfig::paper_default() }, &bare());
+        let m = BeamModel::new(&BeamConfig { elements: 6, ..BeamConfig::paper_default() }, &bare()).unwrap();
         let init = crate::config::InitialConfig { tip_deflection: 0.01 };
         let s = initial_state(&m, &init, &StaticSettings::default()).unwrap();
         assert!((m.position(&s.q, L)[1] - 0.01).abs() <= 1e-8 * L, "beam::static_solver: initial tip z");
@@ -254,7 +254,7 @@ mod tests {
     fn small_tip_load_gives_linear_cantilever_deflection() {
         // Euler–Bernoulli: δ = PL³/(3EI); P = 1e-5 N → δ = 1.7e-5 m (linear range:
         // the nonlinear correction is O((δ/L)²) ~ 1e-8). Tolerance 1e-6 relative.
-        let m = BeamModel::new(&BeamConfig::paper_default(), &bare());
+        let m = BeamModel::new(&BeamConfig::paper_default(), &bare()).unwrap();
         let p = 1e-5;
         let s = solve(&m, &m.tip_load([0.0, p]), &StaticSettings::default()).unwrap();
         let d = m.position(&s.q, L)[1];
@@ -278,7 +278,7 @@ mod tests {
         let deflection = |elements: usize, offset: f64, length: f64| {
             let beam = BeamConfig { elements, ..BeamConfig::paper_default() };
             let patch = PatchConfig { offset, length, ..PatchConfig::paper_default() };
-            deflection_of(BeamModel::new(&beam, &patch), offset, length)
+            deflection_of(BeamModel::new(&beam, &patch).unwrap(), offset, length)
         };
         // Patch edges on nodes (0.01, 0.06 with 13 elements): the exact solution is
         // piecewise cubic, so the Hermite elements reproduce it (1e-6).
@@ -316,7 +316,7 @@ mod tests {
         let beam = BeamConfig::paper_default();
         let patch = PatchConfig { offset: 0.013, length: 0.047, ..PatchConfig::paper_default() };
         let mesh = Mesh::chain_snapped(L, 13, &[0.013, 0.06]);
-        let sections = SectionField::new(&beam, &patch);
+        let sections = SectionField::new(&beam, &patch).unwrap();
         let m = BeamModel::with_mesh(mesh, sections, beam.root, beam.tip, Discretisation::from_config(&beam));
         let (d, exact, _) = deflection_of(m, 0.013, 0.047);
         assert!((d / exact - 1.0).abs() < 1e-6, "beam::mesh: snapped stepped δ = {d} vs {exact}");
@@ -327,7 +327,7 @@ mod tests {
         // Clamped–clamped beam with a hinge at mid-span and a small load P there:
         // each half is a cantilever carrying P/2 at its tip, δ = (P/2)(L/2)³/(3EI).
         let mesh = Mesh::chain_with_hinges(L, 8, &[4]);
-        let sections = SectionField::new(&BeamConfig::paper_default(), &bare());
+        let sections = SectionField::new(&BeamConfig::paper_default(), &bare()).unwrap();
         let disc = Discretisation::from_config(&BeamConfig {
             curvature: Curvature::Exact,
             ..BeamConfig::paper_default()
@@ -361,13 +361,13 @@ mod tests {
             tip: EndCondition::Pinned,
             ..BeamConfig::paper_default()
         };
-        let f = modes(&BeamModel::new(&pp, &bare())).frequencies_hz();
+        let f = modes(&BeamModel::new(&pp, &bare()).unwrap()).frequencies_hz();
         for (i, fi) in f[..2].iter().enumerate() {
             let e = eb(i as f64 + 1.0);
             assert!((fi / e - 1.0).abs() < 1e-3, "beam::element: pinned–pinned f{} = {fi} vs {e}", i + 1);
         }
         let unstabilised = BeamConfig { axial_stabilisation: 0.0, ..pp };
-        let f0 = modes(&BeamModel::new(&unstabilised, &bare())).frequencies_hz()[0];
+        let f0 = modes(&BeamModel::new(&unstabilised, &bare()).unwrap()).frequencies_hz()[0];
         assert!(f0 < 0.1, "beam::element: expected the 2-point rule's zero-energy mode, got f = {f0}");
     }
 }

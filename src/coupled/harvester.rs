@@ -197,7 +197,7 @@ impl Harvester {
     /// The initial charge is the one a resistive load leaves after the beam was held
     /// in its initial shape: V = 0, Q₀ = C^S V_p(e₀).
     pub fn new(config: &HarvesterConfig) -> Result<Self, HarvesterError> {
-        let mut beam = BeamModel::from_config(config);
+        let mut beam = BeamModel::from_config(config).map_err(|e| HarvesterError::Config(e.to_string()))?;
         if config.excitation.force != 0.0 && config.excitation.duration > 0.0 {
             beam.add_excitation(&config.excitation);
         }

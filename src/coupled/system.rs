@@ -182,7 +182,7 @@ mod tests {
     #[test]
     fn newton_matrix_matches_finite_differences() {
         let cfg = HarvesterConfig::paper_default();
-        let mut beam = BeamModel::new(&cfg.beam, &cfg.patch);
+        let mut beam = BeamModel::new(&cfg.beam, &cfg.patch).unwrap();
         beam.set_rayleigh(4.5, 1.3e-4);
         let patch = Patch::from_config(&cfg, &beam).unwrap();
         let n = beam.dim();

@@ -127,7 +127,7 @@ mod tests {
 
     fn setup() -> (HarvesterConfig, BeamModel, Patch) {
         let cfg = HarvesterConfig::paper_default();
-        let beam = BeamModel::new(&cfg.beam, &cfg.patch);
+        let beam = BeamModel::new(&cfg.beam, &cfg.patch).unwrap();
         let patch = Patch::from_config(&cfg, &beam).unwrap();
         (cfg, beam, patch)
     }
@@ -166,7 +166,7 @@ mod tests {
     fn bare_beam_has_no_patch() {
         let mut cfg = HarvesterConfig::paper_default();
         cfg.patch.length = 0.0;
-        let beam = BeamModel::new(&cfg.beam, &cfg.patch);
+        let beam = BeamModel::new(&cfg.beam, &cfg.patch).unwrap();
         assert!(Patch::from_config(&cfg, &beam).is_none());
     }
 
@@ -181,7 +181,7 @@ mod tests {
             let mut cfg = HarvesterConfig::paper_default();
             cfg.beam.curvature = curvature;
             cfg.patch.offset = 0.013 * 0.7; // ends inside elements
-            let beam = BeamModel::new(&cfg.beam, &cfg.patch);
+            let beam = BeamModel::new(&cfg.beam, &cfg.patch).unwrap();
             let p = Patch::from_config(&cfg, &beam).unwrap();
             let q = bent(&beam);
             let n = beam.dim();

@@ -20,7 +20,7 @@ fn bare() -> PatchConfig {
 }
 
 fn cantilever(elements: usize) -> BeamModel {
-    BeamModel::new(&BeamConfig { elements, ..BeamConfig::paper_default() }, &bare())
+    BeamModel::new(&BeamConfig { elements, ..BeamConfig::paper_default() }, &bare()).unwrap()
 }
 
 /// VALIDATION-DATA.md "Beam": f_n = (β_nL)²/(2πL²)·√(EI/ρA), β_nL = 1.875104,
@@ -80,7 +80,7 @@ const ELASTICA: [(f64, f64, f64, f64); 4] = [
 /// Relative errors (1 − x/L, z/L, rotation) of the elastica at load k.
 fn elastica_errors(beam: &BeamConfig, row: (f64, f64, f64, f64)) -> [f64; 3] {
     let (k, dx, dy, rot) = row;
-    let m = BeamModel::new(beam, &bare());
+    let m = BeamModel::new(beam, &bare()).unwrap();
     let p = k * EI / (L * L);
     let s = static_solver::solve(&m, &m.tip_load([0.0, p]), &StaticSettings::default())
         .unwrap_or_else(|e| panic!("beam::static_solver: elastica k = {k}: {e}"));
@@ -118,7 +118,7 @@ fn elastica_tip_load_13_elements() {
 fn curvature_measures_agree_on_the_elastica() {
     for row in [ELASTICA[0], ELASTICA[3]] {
         let beam = BeamConfig { curvature: Curvature::Paper, ..BeamConfig::paper_default() };
-        let m = BeamModel::new(&beam, &bare());
+        let m = BeamModel::new(&beam, &bare()).unwrap();
         let s =
             static_solver::solve(&m, &m.tip_load([0.0, row.0 * EI / (L * L)]), &StaticSettings::default())
                 .unwrap();
@@ -261,7 +261,7 @@ fn clamped_clamped_membrane_stiffening_matches_von_karman() {
         tip: EndCondition::Clamped,
         ..BeamConfig::paper_default()
     };
-    let m = BeamModel::new(&beam, &bare());
+    let m = BeamModel::new(&beam, &bare()).unwrap();
     let s = static_solver::solve(&m, &m.point_load(L / 2.0, [0.0, p]), &StaticSettings::default())
         .unwrap_or_else(|e| panic!("beam::static_solver: clamped–clamped: {e}"));
     let w = m.position(&s.q, L / 2.0)[1];
