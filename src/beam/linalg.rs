@@ -267,6 +267,11 @@ impl SystemMatrix for DenseMatrix {
     }
 
     fn solve_in_place(&self, b: &mut [f64]) {
+        if b.is_empty() {
+            // A 0 × 0 system (the border of a beam without patch charge): nothing to
+            // solve, and nalgebra's triangular solves underflow `dim - 1` on it.
+            return;
+        }
         let lu = self.lu.as_ref().expect("DenseMatrix::solve_in_place before factor");
         let mut x = DVector::from_column_slice(b);
         let ok = lu.solve_mut(&mut x);
@@ -417,6 +422,35 @@ mod tests {
         a.add(0, 0, 1.0);
         a.add(2, 2, 1.0);
         assert_eq!(a.factor(), Err(SingularMatrix { row: 1 }));
+    }
+
+    /// The bare beam (`patch.length` = 0) has no charge unknown: a border of zero
+    /// rows. Its 0 × 0 Schur solve underflowed `dim - 1` inside nalgebra (a panic in
+    /// debug builds, an unchecked out-of-bounds read in the release FMU).
+    #[test]
+    fn regression_bordered_band_without_border_solves() {
+        let n = 6;
+        let band = test_band(n, 2, 2);
+        let mut bb = BorderedBandMatrix::zeros(n, 2, 2, 0);
+        for i in 0..n {
+            for j in 0..n {
+                let v = band.get(i, j);
+                if v != 0.0 {
+                    bb.add(i, j, v);
+                }
+            }
+        }
+        let x: Vec<f64> = (0..n).map(|i| 1.0 + i as f64).collect();
+        let mut b = vec![0.0; n];
+        band.mul_add(1.0, &x, &mut b);
+        bb.factor().unwrap();
+        bb.solve_in_place(&mut b);
+        for i in 0..n {
+            assert!((b[i] - x[i]).abs() < 1e-11, "beam::linalg: borderless solve, row {i}");
+        }
+        let mut empty = DenseMatrix::zeros(0);
+        empty.factor().unwrap();
+        empty.solve_in_place(&mut []);
     }
 
     #[test]
