@@ -10,7 +10,8 @@
 //! `do_step(t, h)` takes `n = ceil(h / Δt)` equal sub-steps of `h / n`
 //! (Δt = `solver.time_step`), inputs held over the step, and sets the clock to
 //! `t + h` exactly. `t` must equal the current time within
-//! [`COMMUNICATION_POINT_TOLERANCE`] (relative, at least absolute 1e-9 s near 0).
+//! [`COMMUNICATION_POINT_TOLERANCE`] (relative, at least absolute 1e-9 s near 0);
+//! `h` must be at least [`MIN_STEP_FRACTION`] × Δt and advance the clock.
 //!
 //! # Parameters and presets
 //! The effective configuration is the `preset`'s base with every explicitly set
@@ -36,6 +37,11 @@ pub type ActivePhysics = crate::coupled::harvester::Harvester;
 
 /// Relative tolerance on the communication point of `do_step`.
 pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;
+
+/// Smallest communication step, as a fraction of `solver.time_step`: the implicit
+/// integrator scales with 1/Δt², which underflows or overflows for steps many orders
+/// below the internal one (a subnormal h reached the physics as a zero step).
+pub const MIN_STEP_FRACTION: f64 = 1e-9;
 
 /// Why the model cannot do what was asked.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,6 +129,37 @@ pub struct Outputs {
     pub lift: f64,
     /// See [`Instant::piezo_strain_max`].
     pub piezo_strain_max: f64,
+}
+
+impl Outputs {
+    /// The outputs of the instantaneous state `s` with the running statistics `st`.
+    fn of(s: &Instant, st: &Statistics) -> Self {
+        let w = if st.weight > 0.0 { st.weight } else { 1.0 };
+        Outputs {
+            tip_displacement: s.tip_displacement,
+            tip_velocity: s.tip_velocity,
+            voltage: s.voltage,
+            current: s.current,
+            power: s.voltage * s.current,
+            harvested_energy: st.energy,
+            rms_voltage: (st.mean_v2 / w).max(0.0).sqrt(),
+            mean_power: st.mean_p / w,
+            frequency: st.frequency,
+            lift: s.lift,
+            piezo_strain_max: s.piezo_strain_max,
+        }
+    }
+
+    /// The names of the outputs that are not finite numbers (empty: all finite).
+    pub fn non_finite(&self) -> Vec<&'static str> {
+        variables::VARIABLES
+            .iter()
+            .filter_map(|v| match v.access {
+                Access::Output(get) if !get(self).is_finite() => Some(v.name),
+                _ => None,
+            })
+            .collect()
+    }
 }
 
 /// The coupled physics behind the FMU.
@@ -386,10 +423,17 @@ impl<P: Physics> Model<P> {
             validate_config(&self.params.config)?;
             let p = P::new(&self.physics_config(&self.inputs))?;
             self.init_inputs = self.inputs;
-            self.stats = Statistics::default();
             let s = p.instant(&self.inputs);
-            self.stats.last_power = s.voltage * s.current;
-            self.stats.last_dev = 0.0;
+            let stats = Statistics { last_power: s.voltage * s.current, ..Statistics::default() };
+            let bad = Outputs::of(&s, &stats).non_finite();
+            if !bad.is_empty() {
+                return Err(ModelError::Invalid(format!(
+                    "the initial state has non-finite outputs ({}): check the parameters of the initial condition \
+                     and the geometry",
+                    bad.join(", ")
+                )));
+            }
+            self.stats = stats;
             self.physics = Some(p);
         }
         Ok(self.physics.as_mut().expect("just built"))
@@ -481,21 +525,7 @@ impl<P: Physics> Model<P> {
                 s
             }
         };
-        let st = &self.stats;
-        let w = if st.weight > 0.0 { st.weight } else { 1.0 };
-        Ok(Outputs {
-            tip_displacement: s.tip_displacement,
-            tip_velocity: s.tip_velocity,
-            voltage: s.voltage,
-            current: s.current,
-            power: s.voltage * s.current,
-            harvested_energy: st.energy,
-            rms_voltage: (st.mean_v2 / w).max(0.0).sqrt(),
-            mean_power: st.mean_p / w,
-            frequency: st.frequency,
-            lift: s.lift,
-            piezo_strain_max: s.piezo_strain_max,
-        })
+        Ok(Outputs::of(&s, &self.stats))
     }
 
     /// fmi2GetReal for one value reference.
@@ -644,6 +674,13 @@ impl<P: Physics> Model<P> {
             }
         }
         let dt_max = self.params.config.solver.time_step;
+        if h < MIN_STEP_FRACTION * dt_max || t + h <= t {
+            return Err(ModelError::Invalid(format!(
+                "communication step size h = {h:e} s is too small: at least {:e} s ({MIN_STEP_FRACTION:e} × \
+                 solver.time_step), and large enough to advance the time t = {t} s",
+                MIN_STEP_FRACTION * dt_max
+            )));
+        }
         let n = ((h / dt_max) - 1e-9).ceil().max(1.0);
         if n > 1e12 {
             return Err(ModelError::Invalid(format!("h = {h} s needs {n:e} internal steps of {dt_max} s")));
@@ -662,21 +699,23 @@ impl<P: Physics> Model<P> {
             };
             let result = match physics.step(&inputs, tk, dt) {
                 Ok(()) => {
+                    // Every output must be a finite number, also those the model
+                    // derives (power, energy, statistics): never NaN or ±∞ to the
+                    // importer, and never a silently poisoned running statistic.
                     let s = physics.instant(&inputs);
-                    let values = [
-                        s.tip_displacement,
-                        s.tip_velocity,
-                        s.voltage,
-                        s.current,
-                        s.lift,
-                        s.piezo_strain_max,
-                    ];
-                    if values.iter().all(|x| x.is_finite()) {
-                        self.stats.update(end, dt, &s, window);
+                    let mut stats = self.stats;
+                    stats.update(end, dt, &s, window);
+                    let bad = Outputs::of(&s, &stats).non_finite();
+                    if bad.is_empty() {
+                        self.stats = stats;
                         self.instant = Some(s);
                         Ok(())
                     } else {
-                        Err(fail(format!("the physics produced non-finite outputs {s:?}")))
+                        Err(fail(format!(
+                            "the physics produced non-finite outputs ({}: {s:?}); the state of t = {tk} s is \
+                             kept: reduce solver.time_step, or change the inputs or parameters that drove it there",
+                            bad.join(", ")
+                        )))
                     }
                 }
                 Err(ModelError::Discard(m)) => Err(fail(m)),
@@ -805,9 +844,29 @@ impl<P: Physics> Model<P> {
     }
 }
 
-/// Cross-checks of the parameters that single min/max bounds cannot express.
+/// Most bound panels of the vortex lattice: its dense influence matrix (and the copy
+/// its LU factorisation works on) grows with the square of the count, 16 384 panels
+/// need 2 × 2.1 GB (half with `aero.symmetric`). The paper's lattice has 728.
+pub const MAX_BOUND_PANELS: usize = 16_384;
+
+/// Most wake panels (`aero.max_wake_rows` × `aero.panels_spanwise`): bounds the
+/// wake's memory and the cost of a step (each wake panel acts on every bound one).
+/// The paper's wake has 130 × 14 = 1820.
+pub const MAX_WAKE_PANELS: usize = 1_000_000;
+
+/// Cross-checks of the parameters that single min/max bounds cannot express: every
+/// rule names the parameters and what to change. The single values were already
+/// range-checked when they were set; this also rejects NaN or ±∞ that reached the
+/// configuration by another path (a restored state).
 pub fn validate_config(c: &HarvesterConfig) -> Result<(), ModelError> {
     let bad = |m: String| Err(ModelError::Invalid(m));
+    let p = Parameters { config: c.clone(), ..Parameters::default() };
+    if let Some(v) = variables::VARIABLES.iter().find(|v| match v.access {
+        Access::Real(get, _) => !get(&p).is_finite(),
+        _ => false,
+    }) {
+        return bad(format!("`{}` is not a finite number", v.name));
+    }
     if c.patch.offset + c.patch.length > c.beam.length * (1.0 + 1e-12) {
         return bad(format!(
             "the patch (patch.offset {} m + patch.length {} m) does not fit on the beam (beam.length {} m)",
@@ -816,6 +875,46 @@ pub fn validate_config(c: &HarvesterConfig) -> Result<(), ModelError> {
     }
     if c.patch.width > c.beam.width * (1.0 + 1e-12) {
         return bad(format!("patch.width {} m is wider than beam.width {} m", c.patch.width, c.beam.width));
+    }
+    if c.patch.length > 0.0 && c.patch.width <= 0.0 {
+        return bad(format!(
+            "patch.width = {} m: a patch of patch.length {} m needs a positive width (or set patch.length = 0 \
+             for the bare beam)",
+            c.patch.width, c.patch.length
+        ));
+    }
+    if c.initial.tip_deflection.abs() >= c.beam.length {
+        return bad(format!(
+            "initial.tip_deflection = {} m: the tip of a beam of beam.length {} m cannot be deflected by its length \
+             or more; use |initial.tip_deflection| < beam.length (the paper: 0.04 m on 0.13 m)",
+            c.initial.tip_deflection, c.beam.length
+        ));
+    }
+    if c.fluid.density > 0.0 && c.aero.core_radius <= 0.0 {
+        return bad(format!(
+            "aero.core_radius = {}: the vortex core must be positive (a zero core makes the Biot–Savart kernel \
+             singular and the solution NaN); the default is 0.05",
+            c.aero.core_radius
+        ));
+    }
+    let bound = c.aero.panels_chordwise.saturating_mul(c.aero.panels_spanwise);
+    if c.fluid.density > 0.0 && bound > MAX_BOUND_PANELS {
+        let n = if c.aero.symmetric { bound.div_ceil(2) } else { bound } as f64;
+        return bad(format!(
+            "aero.panels_chordwise × aero.panels_spanwise = {} × {} = {bound} bound panels: the influence matrix \
+             alone would need {:.1} GB; at most {MAX_BOUND_PANELS} panels (the paper: 52 × 14)",
+            c.aero.panels_chordwise,
+            c.aero.panels_spanwise,
+            8.0 * n * n / 1e9
+        ));
+    }
+    let wake = c.aero.max_wake_rows.saturating_mul(c.aero.panels_spanwise);
+    if c.fluid.density > 0.0 && wake > MAX_WAKE_PANELS {
+        return bad(format!(
+            "aero.max_wake_rows × aero.panels_spanwise = {} × {} = {wake} wake panels: at most {MAX_WAKE_PANELS}; \
+             lower aero.max_wake_rows",
+            c.aero.max_wake_rows, c.aero.panels_spanwise
+        ));
     }
     Ok(())
 }

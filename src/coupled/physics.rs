@@ -24,9 +24,19 @@ impl Harvester {
     }
 }
 
+/// The FMU's error for a harvester failure: configuration errors are fmi2Error; the
+/// solver failures are fmi2Discard, with what to change appended where the
+/// harvester's own message does not say it.
 fn model_error(e: HarvesterError) -> ModelError {
     match e {
         HarvesterError::Config(m) => ModelError::Invalid(m),
+        e @ HarvesterError::Structure(_) => ModelError::Discard(format!(
+            "{e}; reduce solver.time_step (or the communication step), raise solver.newton_max_iterations, \
+             or move the inputs/parameters (flow_speed, load_resistance, excitation.force) away from the extreme"
+        )),
+        e @ HarvesterError::Aero(_) => ModelError::Discard(format!(
+            "{e}; check the lattice parameters (aero.*) or reduce solver.time_step"
+        )),
         other => ModelError::Discard(other.to_string()),
     }
 }

@@ -214,3 +214,62 @@ pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
 fn the_harvester_honours_the_physics_contract() {
     physics_contract::<crate::coupled::harvester::Harvester>(&crate::presets::preset("coarse").unwrap());
 }
+
+/// A subnormal step size passed the model's check (h > 0) and reached the physics as
+/// a zero step ("time step 0 must be positive"); now the model rejects it, saying why.
+#[test]
+fn regression_subnormal_and_tiny_step_sizes_are_errors_with_a_message() {
+    let mut m = initialized();
+    for h in [5e-324, 1e-300, 1e-14] {
+        let e = m.do_step(0.0, h).unwrap_err();
+        assert!(matches!(e, ModelError::Invalid(ref s) if s.contains("too small") && s.contains("solver.time_step")), "{e}");
+    }
+    m.do_step(0.0, 1e-9).unwrap();
+}
+
+/// `patch.length` = 0 (the bare beam) has no charge unknown; its empty Schur
+/// complement crashed the step (see `beam::linalg`).
+#[test]
+fn regression_bare_beam_steps_with_finite_outputs() {
+    let mut m = M::new();
+    m.set_string(vr("preset"), "coarse").unwrap();
+    m.set_real(vr("patch.length"), 0.0).unwrap();
+    m.enter_initialization().unwrap();
+    m.exit_initialization().unwrap();
+    let out = run(&mut m, 20, 1e-3);
+    assert!(out.iter().all(|x| x.is_finite()));
+    assert_eq!(m.get_real(vr("voltage")).unwrap(), 0.0, "no patch, no voltage");
+}
+
+/// Values that single bounds admit but no harvester can have: each is an error at
+/// initialization naming the parameter, never a panic, NaN or an allocation abort.
+#[test]
+fn regression_inconsistent_parameters_are_errors_at_initialization() {
+    for (sets, needle) in [
+        (vec![("patch.width", 0.0)], "patch.width"),
+        (vec![("aero.core_radius", 0.0)], "aero.core_radius"),
+        (vec![("initial.tip_deflection", 10.0)], "initial.tip_deflection"),
+        (vec![("initial.tip_deflection", -0.13)], "initial.tip_deflection"),
+    ] {
+        let mut m = M::new();
+        m.set_string(vr("preset"), "coarse").unwrap();
+        for (name, x) in &sets {
+            m.set_real(vr(name), *x).unwrap();
+        }
+        m.enter_initialization().unwrap();
+        let e = m.exit_initialization().unwrap_err();
+        assert!(matches!(e, ModelError::Invalid(ref s) if s.contains(needle)), "{sets:?}: {e}");
+    }
+    for (chordwise, spanwise, rows, needle) in
+        [(2000, 1000, 400, "bound panels"), (12, 1000, 100_000, "wake panels")]
+    {
+        let mut m = M::new();
+        m.set_string(vr("preset"), "coarse").unwrap();
+        m.set_integer(vr("aero.panels_chordwise"), chordwise).unwrap();
+        m.set_integer(vr("aero.panels_spanwise"), spanwise).unwrap();
+        m.set_integer(vr("aero.max_wake_rows"), rows).unwrap();
+        m.enter_initialization().unwrap();
+        let e = m.exit_initialization().unwrap_err();
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+}
