@@ -222,7 +222,10 @@ fn regression_subnormal_and_tiny_step_sizes_are_errors_with_a_message() {
     let mut m = initialized();
     for h in [5e-324, 1e-300, 1e-14] {
         let e = m.do_step(0.0, h).unwrap_err();
-        assert!(matches!(e, ModelError::Invalid(ref s) if s.contains("too small") && s.contains("solver.time_step")), "{e}");
+        assert!(
+            matches!(e, ModelError::Invalid(ref s) if s.contains("too small") && s.contains("solver.time_step")),
+            "{e}"
+        );
     }
     m.do_step(0.0, 1e-9).unwrap();
 }
