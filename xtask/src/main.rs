@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand};
 
 mod fmu;
 mod libclang;
+mod robust;
 mod run;
 
 #[derive(Parser)]
@@ -31,6 +32,12 @@ enum Task {
     Fmu,
     /// Builds the FMU and simulates it through its FMI interface: CSV, PNG, summary.
     Run(run::RunArgs),
+    /// The FMU integration tests under valgrind memcheck (installs valgrind as root if
+    /// missing): fails on any invalid access or memory definitely/indirectly lost.
+    Valgrind(robust::ValgrindArgs),
+    /// 1e5 tiny steps of the coarse preset through the FMI interface (with state
+    /// save/restore): prints the resident memory at intervals, fails if it grows.
+    Soak(robust::SoakArgs),
 }
 
 /// Shared by `run` and the packager's reference run.
@@ -60,6 +67,8 @@ fn main() -> ExitCode {
         Task::Codegen => codegen(),
         Task::Fmu => fmu::build().map(drop),
         Task::Run(args) => run::run(&args),
+        Task::Valgrind(args) => robust::valgrind(&args),
+        Task::Soak(args) => robust::soak(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
