@@ -35,10 +35,10 @@ pub struct SoakArgs {
     /// Communication steps.
     #[arg(long, default_value_t = 100_000)]
     pub steps: usize,
-    /// Communication step size [s] (the coarse preset's internal step is 2e-4 s).
+    /// Communication step size \[s\] (the coarse preset's internal step is 2e-4 s).
     #[arg(long, default_value_t = 1e-4)]
     pub step: f64,
-    /// Flow speed [m/s].
+    /// Flow speed \[m/s\].
     #[arg(long, default_value_t = 8.0)]
     pub flow_speed: f64,
 }
