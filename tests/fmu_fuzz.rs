@@ -1033,6 +1033,8 @@ fn fuzzed_call_sequences_never_crash_hang_or_return_an_undocumented_status() {
     }
     result.unwrap();
     assert!(tally.sequences >= u64::from(sequences()), "not every sequence ran");
+    // Coverage: only for the full run (`cargo xtask valgrind` runs a few sequences).
+    let full = sequences() >= SEQUENCES;
     for (needed, status, at_least) in [
         ("fmi2DoStep", FMI2_OK, 500),
         ("fmi2DoStep", FMI2_DISCARD, 1),
@@ -1043,7 +1045,7 @@ fn fuzzed_call_sequences_never_crash_hang_or_return_an_undocumented_status() {
     ] {
         let n = tally.statuses.get(&(needed, status)).copied().unwrap_or(0);
         assert!(
-            n >= at_least,
+            !full || n >= at_least,
             "{needed} returned {} only {n} times (< {at_least}): the fuzzer explores too little",
             status_name(status)
         );
