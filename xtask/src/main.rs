@@ -11,6 +11,7 @@ mod fmu;
 mod libclang;
 mod paper;
 mod plots;
+mod robust;
 mod run;
 mod sweep;
 
@@ -40,6 +41,12 @@ enum Task {
     /// The paper's Fig. 8 and Fig. 9 and optimum load, regenerated: PNGs and
     /// target/paper/report.md.
     Paper(paper::PaperArgs),
+    /// The FMU integration tests under valgrind memcheck (installs valgrind as root if
+    /// missing): fails on any invalid access or memory definitely/indirectly lost.
+    Valgrind(robust::ValgrindArgs),
+    /// 1e5 tiny steps of the coarse preset through the FMI interface (with state
+    /// save/restore): prints the resident memory at intervals, fails if it grows.
+    Soak(robust::SoakArgs),
 }
 
 /// Shared by `run` and the packager's reference run.
@@ -71,6 +78,8 @@ fn main() -> ExitCode {
         Task::Run(args) => run::run(&args),
         Task::Sweep(args) => sweep::run(&args),
         Task::Paper(args) => paper::run(&args),
+        Task::Valgrind(args) => robust::valgrind(&args),
+        Task::Soak(args) => robust::soak(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
