@@ -189,13 +189,14 @@ impl Sweep {
     }
 
     /// C^S \[F\] of the patch with this sweep's preset and fixed values (Eq. 9/12, the
-    /// model's own `Patch`), or `None` without a patch.
+    /// model's own `Patch`), or `None` without a patch (or with an invalid beam: the
+    /// FMU reports that).
     pub fn capacitance(&self) -> Option<f64> {
         let mut p = Parameters::from_preset(&self.preset)?;
         for (name, value) in &self.set {
             apply(&mut p, name, value);
         }
-        let beam = BeamModel::new(&p.config.beam, &p.config.patch);
+        let beam = BeamModel::new(&p.config.beam, &p.config.patch).ok()?;
         Patch::from_config(&p.config, &beam).map(|patch| patch.capacitance)
     }
 }
