@@ -82,7 +82,8 @@ impl std::fmt::Display for HarvesterError {
                     write!(
                         f,
                         "; at such amplitudes the plate sweeps through its own near wake, which the vortex \
-                         lattice cannot follow: lower the flow speed"
+                         lattice cannot follow: lower the input flow_speed (or excitation.force and \
+                         initial.tip_deflection, if they drove it there); in still air set aero.free_wake = false"
                     )
                 } else {
                     write!(f, "; reduce solver.time_step or raise solver.coupling_max_iterations")
