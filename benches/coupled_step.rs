@@ -1,7 +1,9 @@
 //! One coupled step (structure + charge + UVLM, strongly coupled) of the `paper`
 //! and `coarse` presets at 15 m/s, after the wake has filled (0.02 s: 200 steps of
 //! 1e-4 s, the paper's 130 rows), and at a large-amplitude limit cycle of the
-//! coarse preset (17 m/s, 0.4 s). Each sample steps from the same saved state
+//! coarse preset (17 m/s, 0.4 s) and of the `fast` preset (17 m/s, 0.5 s: its
+//! real-time factor on one core is Δt over the step's time; run it with
+//! `RAYON_NUM_THREADS=1`). Each sample steps from the same saved state
 //! (`Harvester::set_state`, outside the timing), so every sample does the same work.
 //!
 //! Run: `cargo bench --bench coupled_step`. Compare `paper_15ms_full_wake` with
@@ -30,6 +32,7 @@ fn bench(c: &mut Criterion) {
         ("paper_15ms_full_wake", "paper", 15.0, 0.02),
         ("coarse_15ms_full_wake", "coarse", 15.0, 0.02),
         ("coarse_17ms_limit_cycle", "coarse", 17.0, 0.4),
+        ("fast_17ms_limit_cycle", "fast", 17.0, 0.5),
     ] {
         let (mut h, inputs, dt) = settled(name, u, t);
         let start = h.state().clone();

@@ -29,6 +29,12 @@ fn main() {
     if let Ok(c) = std::env::var("WCORE") {
         cfg.aero.wake_core_radius = c.parse().unwrap();
     }
+    if let Ok(v) = std::env::var("COUPLING") {
+        cfg.solver.coupling_tolerance = v.parse().unwrap();
+    }
+    if let Ok(v) = std::env::var("PERSTEP") {
+        cfg.aero.lattice_per_step = v != "0";
+    }
     if std::env::var("PRESCRIBED").is_ok() {
         cfg.aero.free_wake = false;
     }

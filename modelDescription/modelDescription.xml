@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{15fa29c3-c631-d14e-89e6-64a9c6a6dc37}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester" guid="{218511bf-b351-1609-4633-52bdb2c8a95e}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -142,7 +142,7 @@
       <Real/>
     </ScalarVariable>
     <!-- index 15 -->
-    <ScalarVariable name="preset" valueReference="100" description="base configuration (paper, free_vibration, coarse, fast); parameters set explicitly apply on top, in any order" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="preset" valueReference="100" description="base configuration (paper, free_vibration, coarse, fast, medium); parameters set explicitly apply on top, in any order" causality="parameter" variability="fixed" initial="exact">
       <String start="paper"/>
     </ScalarVariable>
     <!-- index 16 -->
@@ -207,7 +207,7 @@
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="patch.width" valueReference="302" description="patch width w_p, Table 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0" max="10" start="0.016"/>
+      <Real unit="m" min="1e-6" max="10" start="0.016"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="patch.pvdf_thickness" valueReference="303" description="PVDF thickness h_p, Table 2" causality="parameter" variability="fixed" initial="exact">
@@ -279,7 +279,7 @@
     </ScalarVariable>
     <!-- index 49 -->
     <ScalarVariable name="aero.core_radius" valueReference="804" description="vortex core radius of the lattice&apos;s own segments, as a fraction of the chordwise panel length" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0" max="1" start="0.05"/>
+      <Real min="1e-6" max="1" start="0.05"/>
     </ScalarVariable>
     <!-- index 50 -->
     <ScalarVariable name="aero.wake_core_radius" valueReference="808" description="vortex core radius of the committed wake, as a fraction of the chord" causality="parameter" variability="fixed" initial="exact">
@@ -294,42 +294,46 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 53 -->
+    <ScalarVariable name="aero.lattice_per_step" valueReference="809" description="build the lattice&apos;s influence matrix once per time step instead of at every coupling sub-iteration (the fast preset&apos;s)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 54 -->
     <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="100000" start="400"/>
     </ScalarVariable>
-    <!-- index 54 -->
-    <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-9" max="1" start="1e-4"/>
-    </ScalarVariable>
     <!-- index 55 -->
+    <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1" start="1e-4"/>
+    </ScalarVariable>
+    <!-- index 56 -->
     <ScalarVariable name="solver.rho_inf" valueReference="901" description="spectral radius at infinity of the generalised-alpha scheme" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.9"/>
     </ScalarVariable>
-    <!-- index 56 -->
+    <!-- index 57 -->
     <ScalarVariable name="solver.newton_tolerance" valueReference="902" description="relative residual tolerance of the Newton iteration" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-8"/>
     </ScalarVariable>
-    <!-- index 57 -->
+    <!-- index 58 -->
     <ScalarVariable name="solver.newton_max_iterations" valueReference="903" description="maximum Newton iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="20"/>
     </ScalarVariable>
-    <!-- index 58 -->
+    <!-- index 59 -->
     <ScalarVariable name="solver.coupling_tolerance" valueReference="904" description="relative tolerance of the aero-structure sub-iterations" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-6"/>
     </ScalarVariable>
-    <!-- index 59 -->
+    <!-- index 60 -->
     <ScalarVariable name="solver.coupling_max_iterations" valueReference="905" description="maximum aero-structure sub-iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="30"/>
     </ScalarVariable>
-    <!-- index 60 -->
+    <!-- index 61 -->
     <ScalarVariable name="excitation.force" valueReference="1000" description="total distributed force (+z) that starts the flutter, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" min="-100" max="100" start="0.093"/>
     </ScalarVariable>
-    <!-- index 61 -->
+    <!-- index 62 -->
     <ScalarVariable name="excitation.duration" valueReference="1001" description="duration of the starting force from t = 0, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1000000" start="0.1"/>
     </ScalarVariable>
-    <!-- index 62 -->
+    <!-- index 63 -->
     <ScalarVariable name="initial.tip_deflection" valueReference="1100" description="initial static tip deflection released at rest, paper §3.1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10" max="10" start="0"/>
     </ScalarVariable>

@@ -361,6 +361,12 @@ pub struct AeroConfig {
     /// paper's 130 (0.195 m at 15 m/s, Δt = 1e-4 s): the length rule governs down to
     /// U ≈ 4.9 m/s at Δt = 1e-4 s.
     pub max_wake_rows: usize,
+    /// Build the lattice's influence matrix (AIC) and its LU once per time step, at
+    /// the geometry of the step's first coupling sub-iteration, instead of at every
+    /// sub-iteration ([`crate::aero::solver::WakeInfluence::FrozenLatticeWithinStep`]).
+    /// The paper's model (false) rebuilds it for every trial geometry; the `fast`
+    /// preset sets it (the AIC is about half of an evaluation's cost there).
+    pub lattice_per_step: bool,
 }
 
 impl Default for AeroConfig {
@@ -382,6 +388,7 @@ impl AeroConfig {
             free_wake: true,
             symmetric: true,
             max_wake_rows: 400,
+            lattice_per_step: false,
         }
     }
 }

@@ -20,7 +20,11 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
     (
         "fast",
-        "the paper's harvester with 26 x 14 panels and a 2e-4 s step: limit cycle within 2 % of `paper`, ~5x cheaper",
+        "real time on one core: 12 x 14 panels, prescribed wake, lattice once per step, 5e-4 s; limit cycle at 17 m/s within 4 % of `paper`, onset below 13 m/s",
+    ),
+    (
+        "medium",
+        "26 x 14 panels, free wake, 2e-4 s: limit cycle within 2 % of `paper` at 17 m/s, runs to 25 m/s, ~5x cheaper than `paper`",
     ),
 ];
 
@@ -47,15 +51,29 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             c.solver.time_step = 2.0e-4;
         }
         "fast" => {
-            // Chosen by the convergence study in README ("The fast preset"): at
-            // 17 m/s its limit cycle is within 0.5 % (frequency), 0.5 % (RMS tip)
-            // and 1.9 % (RMS voltage) of `paper`. The spanwise count is what the
-            // voltage needs (16 × 8 panels: +19 %); a 4e-4 s step is as accurate at
-            // 17 m/s but loses the structural Newton at 25 m/s (t = 0.38 s; 2e-4 s
-            // ran 0.6 s there), 8e-4 s already at 17 m/s. It does not reach real time on one core (≈ 30 s of
-            // CPU per simulated second here); no mesh measured that does stays
-            // within 5 % (12 × 4 panels, 6 elements, 4e-4 s: ≈ 1 s per second,
-            // RMS voltage +25 %).
+            // Chosen by the convergence study in README ("The fast preset"), the
+            // fastest mesh measured that stays within 5 % of `paper` at 17 m/s:
+            // f +3.9 %, RMS tip −1.8 %, RMS voltage +3.6 %, at 0.84 s of CPU per
+            // simulated second on one core. The wake is prescribed (convected with
+            // the free stream: the free wake's convection is O(rows²) and was most of
+            // the cost) and the lattice's influence matrix is built once per step.
+            // The spanwise count is what the voltage needs (12 × 10 panels: +6.7 %).
+            // The price, measured: the onset moves from 13–14 m/s (`paper`) to
+            // below 13 m/s, so near it the amplitude is larger (15 m/s: RMS tip
+            // +18 %, RMS voltage +28 %), and at 25 m/s the plate crosses its
+            // prescribed wake and the step fails at t = 0.26 s (use `medium`).
+            // 6e-4 s fails at 20 m/s on 16 × 14 panels; 8e-4 s at 17 m/s.
+            c.aero.panels_chordwise = 12;
+            c.aero.free_wake = false;
+            c.aero.lattice_per_step = true;
+            c.solver.time_step = 5.0e-4;
+        }
+        "medium" => {
+            // The free-wake mesh of the convergence study: at 17 m/s within 0.5 %
+            // (frequency), 0.5 % (RMS tip) and 1.9 % (RMS voltage) of `paper`; it
+            // ran 0.6 s at 25 m/s. ≈ 30 s of CPU per simulated second. A 4e-4 s step
+            // is as accurate at 17 m/s but loses the structural Newton at 25 m/s
+            // (t = 0.38 s).
             c.aero.panels_chordwise = 26;
             c.solver.time_step = 2.0e-4;
         }

@@ -374,7 +374,7 @@ pub static VARIABLES: &[Variable] = &[
         unit: None,
         min: None,
         max: None,
-        description: "base configuration (paper, free_vibration, coarse, fast); parameters set explicitly apply on top, in any order",
+        description: "base configuration (paper, free_vibration, coarse, fast, medium); parameters set explicitly apply on top, in any order",
         access: Access::Preset,
     },
     Variable {
@@ -455,7 +455,7 @@ pub static VARIABLES: &[Variable] = &[
         patch.length
     ),
     real!(301, "patch.offset", M, [0.0, 10.0], "distance of the patch start from the root", patch.offset),
-    real!(302, "patch.width", M, [0.0, 10.0], "patch width w_p, Table 2", patch.width),
+    real!(302, "patch.width", M, [1e-6, 10.0], "patch width w_p, Table 2", patch.width),
     real!(303, "patch.pvdf_thickness", M, [1e-7, 0.1], "PVDF thickness h_p, Table 2", patch.pvdf_thickness),
     real!(304, "patch.pvdf_density", Some("kg/m3"), [1.0, 1e5], "PVDF density, Table 2", patch.pvdf_density),
     real!(
@@ -629,7 +629,7 @@ pub static VARIABLES: &[Variable] = &[
         804,
         "aero.core_radius",
         None,
-        [0.0, 1.0],
+        [1e-6, 1.0],
         "vortex core radius of the lattice's own segments, as a fraction of the chordwise panel length",
         aero.core_radius
     ),
@@ -653,6 +653,12 @@ pub static VARIABLES: &[Variable] = &[
         "use the mid-span symmetry plane (exact without torsion)",
         aero.symmetric
     ),
+    boolean!(
+        809,
+        "aero.lattice_per_step",
+        "build the lattice's influence matrix once per time step instead of at every coupling sub-iteration (the fast preset's)",
+        aero.lattice_per_step
+    ),
     count!(
         807,
         "aero.max_wake_rows",
@@ -665,7 +671,7 @@ pub static VARIABLES: &[Variable] = &[
         900,
         "solver.time_step",
         Some("s"),
-        [1e-9, 1.0],
+        [1e-6, 1.0],
         "internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps",
         solver.time_step
     ),

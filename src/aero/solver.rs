@@ -31,6 +31,16 @@ pub enum WakeInfluence {
     /// |Δx_trial| |∇w|; the AIC is always rebuilt). This is the expensive part of an
     /// evaluation (paper case: 1.4 M of 1.6 M kernel evaluations).
     FrozenWithinStep,
+    /// [`WakeInfluence::FrozenWithinStep`], and the lattice's own influence too: the
+    /// AIC (bound rings and the shed row), its LU and the shed row's unit velocities
+    /// at the collocation points are built at the first evaluation of the step and
+    /// reused by later evaluations of the same step (same Δt and free stream). The
+    /// boundary condition's normals and surface velocities and the loads are the trial
+    /// geometry's. The AIC entries are then off by the trial geometry's movement
+    /// within the step (the coupling's corrections, O(|Δx_trial|/Δs)); the solution
+    /// still satisfies the trial's normal-flow condition with that matrix. Used by
+    /// the `fast` preset (`aero.lattice_per_step`).
+    FrozenLatticeWithinStep,
 }
 
 /// Kernel evaluation counts of the last evaluate and commit (segment × target pairs).
@@ -68,7 +78,8 @@ struct Work {
     lu: Option<PartialPivLu<f64>>,
     shed_unit: Vec<[f64; 3]>,
     w_committed: Vec<[f64; 3]>,
-    w_generation: Option<u64>,
+    w_generation: Option<(u64, u64, [u64; 3])>,
+    lattice_step: Option<(u64, u64, [u64; 3])>,
     generation: u64,
     shed_n: Vec<f64>,
     rhs: Vec<f64>,
@@ -167,6 +178,7 @@ impl Uvlm {
         self.work.trial_valid = false;
         self.work.key.clear();
         self.work.w_generation = None;
+        self.work.lattice_step = None;
     }
 
     /// Sets the fluid density [kg/m³] (0: zero loads; the wake still evolves).
@@ -295,10 +307,29 @@ impl Uvlm {
         key.extend(fs.iter().map(|v| v.to_bits()));
         key.extend(kin.position.iter().flat_map(|p| [p[0].to_bits(), p[1].to_bits()]));
         let reuse = !w.key.is_empty() && key == w.key && w.lu.is_some();
+        // What the frozen policies compare: the committed state (its generation), Δt
+        // and the free stream; not the trial geometry.
+        let step_key = match mode {
+            Mode::Unsteady { dt, .. } => Some((w.generation, dt.to_bits(), fs.map(f64::to_bits))),
+            Mode::Steady => None,
+        };
+        let frozen_lattice =
+            matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenLatticeWithinStep, .. })
+                && w.lu.is_some()
+                && step_key.is_some()
+                && w.lattice_step == step_key;
 
         let size = lay.size();
         let sw = 2 * n + 1;
-        if !reuse {
+        if frozen_lattice && !reuse {
+            // Only the normals follow the trial geometry (the boundary condition's);
+            // the exact cache no longer describes them.
+            w.key.clear();
+            for t in 0..size {
+                let (l, _) = lay.kj(t);
+                w.normals[t] = [g.normal[l][0], 0.0, g.normal[l][1]];
+            }
+        } else if !reuse {
             // Targets: collocation points of the modelled panels.
             w.targets.clear();
             w.normals.clear();
@@ -341,8 +372,14 @@ impl Uvlm {
                 w.ring = ring;
             }
             // The committed wake's velocity at the targets.
-            let frozen = matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenWithinStep, .. })
-                && w.w_generation == Some(w.generation);
+            let frozen = matches!(
+                mode,
+                Mode::Unsteady {
+                    policy: WakeInfluence::FrozenWithinStep | WakeInfluence::FrozenLatticeWithinStep,
+                    ..
+                }
+            ) && step_key.is_some()
+                && w.w_generation == step_key;
             if !frozen {
                 w.w_committed.resize(size, [0.0; 3]);
                 if committed_rows > 0 {
@@ -352,11 +389,9 @@ impl Uvlm {
                 } else {
                     w.w_committed.iter_mut().for_each(|v| *v = [0.0; 3]);
                 }
-                w.w_generation = match mode {
-                    Mode::Unsteady { .. } => Some(w.generation),
-                    Mode::Steady => None,
-                };
+                w.w_generation = step_key;
             }
+            w.lattice_step = step_key;
             w.key = key;
         }
 
@@ -790,5 +825,40 @@ mod tests {
         let e = rel(&exact.gamma, &frozen.gamma);
         assert!(e > 0.0 && e < 1e-2, "aero::solver: frozen wake influence error {e:e}");
         assert!(u.work_counts().evaluate < v.work_counts().evaluate);
+    }
+
+    /// FrozenLatticeWithinStep: the second evaluation of a step on a moved trial
+    /// geometry skips every kernel evaluation, stays close to the exact solution, and
+    /// a change of Δt or of the free stream within the step (a step retried as two
+    /// halves) rebuilds everything: the result is then bit-identical to an exact
+    /// evaluation on a fresh copy. Suspect `aero::solver` (the step key of the caches).
+    #[test]
+    fn frozen_lattice_is_reused_within_a_step_only() {
+        let (a, f) = config(4, 4, true, true);
+        let mut u = Uvlm::new(&a, &f, 0.13, 0.06).unwrap();
+        run(&mut u, 3, 1e-4);
+        let v = u.clone();
+        let st = u.stations().to_vec();
+        let (k1, k2) = (bending(&st, 4e-4), bending(&st, 4.2e-4));
+        let p = WakeInfluence::FrozenLatticeWithinStep;
+        u.evaluate_with(&k1, [15.0, 0.0, 0.0], 1e-4, p).unwrap();
+        let frozen = u.evaluate_with(&k2, [15.0, 0.0, 0.0], 1e-4, p).unwrap().clone();
+        assert_eq!(u.work_counts().evaluate, 0, "aero::solver: the frozen lattice was rebuilt");
+        let exact = v.clone().evaluate(&k2, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        let e = rel(&exact.gamma, &frozen.gamma);
+        assert!(e > 0.0 && e < 1e-2, "aero::solver: frozen lattice error {e:e}");
+        // Back to the first geometry: the normals follow the trial, so this is the
+        // first evaluation again.
+        let again = u.evaluate_with(&k1, [15.0, 0.0, 0.0], 1e-4, p).unwrap().clone();
+        let first = v.clone().evaluate(&k1, [15.0, 0.0, 0.0], 1e-4).unwrap().clone();
+        assert_eq!(again, first, "aero::solver: frozen lattice on the geometry it was built on");
+        // Half the step, or another free stream: rebuilt, exact.
+        for (fs, dt) in [([15.0, 0.0, 0.0], 5e-5), ([14.0, 0.0, 0.0], 1e-4)] {
+            let half = u.evaluate_with(&k2, fs, dt, p).unwrap().clone();
+            let exact = v.clone().evaluate(&k2, fs, dt).unwrap().clone();
+            assert_eq!(half, exact, "aero::solver: stale cache after a change of Δt or free stream");
+            let half = u.evaluate_with(&k2, fs, dt, WakeInfluence::FrozenWithinStep).unwrap().clone();
+            assert_eq!(half, exact, "aero::solver: stale wake cache after a change of Δt or free stream");
+        }
     }
 }

@@ -269,7 +269,11 @@ impl Harvester {
             ws,
             force_scale,
             kin,
-            wake_policy: WakeInfluence::FrozenWithinStep,
+            wake_policy: if config.aero.lattice_per_step {
+                WakeInfluence::FrozenLatticeWithinStep
+            } else {
+                WakeInfluence::FrozenWithinStep
+            },
             jacobian_lu: None,
         };
         h.state.structure.a = h.consistent_acceleration()?;

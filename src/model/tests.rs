@@ -312,9 +312,15 @@ fn regression_bare_beam_steps_with_finite_outputs() {
 /// initialization naming the parameter, never a panic, NaN or an allocation abort.
 #[test]
 fn regression_inconsistent_parameters_are_errors_at_initialization() {
+    // A zero patch width or vortex core is now below the declared minimum: refused
+    // by the setter, with the bound in the message.
+    for (name, x) in [("patch.width", 0.0), ("aero.core_radius", 0.0), ("solver.time_step", 1e-9)] {
+        let mut m = M::new();
+        let e = m.set_real(vr(name), x).unwrap_err();
+        assert!(e.to_string().contains(name) && e.to_string().contains("minimum"), "{e}");
+    }
     for (sets, needle) in [
-        (vec![("patch.width", 0.0)], "patch.width"),
-        (vec![("aero.core_radius", 0.0)], "aero.core_radius"),
+        (vec![("beam.width", 1e-3)], "patch.width"),
         (vec![("initial.tip_deflection", 10.0)], "initial.tip_deflection"),
         (vec![("initial.tip_deflection", -0.13)], "initial.tip_deflection"),
     ] {
@@ -339,4 +345,42 @@ fn regression_inconsistent_parameters_are_errors_at_initialization() {
         let e = m.exit_initialization().unwrap_err();
         assert!(e.to_string().contains(needle), "{e}");
     }
+}
+
+/// Every Real or Integer parameter set alone to its declared minimum, and to its
+/// declared maximum, on the `coarse` preset: initialization must accept it, or reject
+/// it by a cross-check that names another parameter (the bounds in
+/// modelDescription.xml may not admit a value that the model rejects on its own, as
+/// `aero.core_radius = 0` and `patch.width = 0` once were). Suspect `src/variables.rs`
+/// (the declared bounds) or `validate_config` in `src/model.rs`.
+#[test]
+fn every_declared_bound_is_accepted_alone_or_rejected_by_a_named_cross_check() {
+    use crate::variables::{Access, VARIABLES};
+    let (mut accepted, mut cross) = (0, 0);
+    for v in VARIABLES {
+        let (Some(min), Some(max)) = (v.min, v.max) else { continue };
+        for x in [min, max] {
+            let mut m = M::new();
+            m.set_string(vr("preset"), "coarse").unwrap();
+            let r = match v.access {
+                Access::Real(..) => m.set_real(v.vr, x),
+                Access::Integer(..) => m.set_integer(v.vr, x as i32),
+                _ => continue,
+            };
+            match r.and_then(|_| m.enter_initialization()).and_then(|_| m.exit_initialization()) {
+                Ok(()) => accepted += 1,
+                Err(e) => {
+                    let msg = e.to_string();
+                    let other = VARIABLES.iter().any(|o| o.name != v.name && msg.contains(o.name));
+                    assert!(
+                        other,
+                        "`{} = {x}` is inside its declared bounds [{min}, {max}] but rejected on its own: {msg}",
+                        v.name
+                    );
+                    cross += 1;
+                }
+            }
+        }
+    }
+    assert!(accepted > 60 && cross < 10, "accepted {accepted}, rejected by a cross-check {cross}");
 }

@@ -52,7 +52,7 @@ enum Task {
 /// Shared by `run` and the packager's reference run.
 #[derive(Args, Clone, Debug)]
 pub struct Scenario {
-    /// Preset (paper, free_vibration, coarse, fast).
+    /// Preset (paper, free_vibration, coarse, fast, medium).
     #[arg(long, default_value = "paper")]
     pub preset: String,
     /// Flow speed \[m/s\] (default: the preset's fluid.flow_speed).

@@ -91,7 +91,7 @@ pub struct Execution {
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
-    /// Preset the points start from (paper, free_vibration, coarse).
+    /// Preset the points start from (paper, free_vibration, coarse, fast, medium).
     #[arg(long, default_value = "paper")]
     pub preset: String,
     /// An axis: NAME=START:STOP:COUNT (linear), NAME=START:STOP:COUNT:log, or
