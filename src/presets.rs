@@ -20,7 +20,7 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
     (
         "fast",
-        "real time on one core: 12 x 14 panels, prescribed wake, lattice once per step, 5e-4 s; limit cycle at 17 m/s within 4 % of `paper`, onset below 13 m/s",
+        "real time on one core: 12 x 14 panels, prescribed wake, lattice once per step, 5e-4 s; limit cycle at 17 m/s within 4 % of `paper`; fails from 21 m/s",
     ),
     (
         "medium",
@@ -58,10 +58,10 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             // the free stream: the free wake's convection is O(rows²) and was most of
             // the cost) and the lattice's influence matrix is built once per step.
             // The spanwise count is what the voltage needs (12 × 10 panels: +6.7 %).
-            // The price, measured: the onset moves from 13–14 m/s (`paper`) to
-            // below 13 m/s, so near it the amplitude is larger (15 m/s: RMS tip
-            // +18 %, RMS voltage +28 %), and at 25 m/s the plate crosses its
-            // prescribed wake and the step fails at t = 0.26 s (use `medium`).
+            // The price, measured: the onset bracket is `paper`'s (13–14 m/s) but
+            // near it the limit cycle is larger (15 m/s: RMS tip 20.1 mm against
+            // 16.9 mm), and from 21 m/s the plate crosses its prescribed wake and
+            // the step fails (fmi2Discard; use `medium` there).
             // 6e-4 s fails at 20 m/s on 16 × 14 panels; 8e-4 s at 17 m/s.
             c.aero.panels_chordwise = 12;
             c.aero.free_wake = false;

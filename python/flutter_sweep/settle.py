@@ -6,11 +6,15 @@ window before. The point has *settled* when, for both quantities,
 
     |r_k - r_(k-1)| <= tolerance * max(r_k, r_(k-1))      (the limit cycle is steady)
  or max(r_k, r_(k-1)) <= floor                             (it is at rest)
+    and r_k - r_(k-1) <= tolerance * max(r_k, r_(k-1))     (and not growing)
 
 where both windows start at least ``min_time`` after the point's start (the paper's
 starting force acts for 0.1 s; a chain point starts with a jump of the flow speed).
 The floors default to the paper's measurement errors (1e-4 m, 1e-2 V): below them an
-oscillation cannot be told from rest. A point that has not settled by ``max_time``
+oscillation cannot be told from rest, unless it grows: an amplitude below the floors
+that still grows by more than the tolerance per window is an onset of flutter from a
+small perturbation (a chain point continued from a state at rest), and the point runs
+on. A point that has not settled by ``max_time``
 is reported as not settled, with the last relative changes.
 
 Window statistics are taken over whole periods: the upward crossings of the signal
@@ -129,7 +133,7 @@ def is_settled(new: dict, old: dict, s: Settings) -> tuple[bool, str]:
     reasons = []
     for key, floor in (("rms_tip_displacement", s.floor_displacement), ("rms_voltage", s.floor_voltage)):
         a, b = new[key], old[key]
-        if max(a, b) <= floor:
+        if max(a, b) <= floor and relative_change(a, b) <= s.tolerance:
             reasons.append("at rest")
         elif abs(relative_change(a, b)) <= s.tolerance:
             reasons.append("steady")

@@ -30,6 +30,8 @@ def test_settling_criterion():
     assert settle.is_settled(w(0.010, 5.0), w(0.011, 5.0), s)[0] is False, "10 % change in displacement"
     assert settle.is_settled(w(0.010, 5.0), w(0.010, 4.0), s)[0] is False, "20 % change in voltage"
     assert settle.is_settled(w(2e-5, 1e-3), w(6e-5, 4e-3), s) == (True, "at rest")
+    # Below the floors but growing (flutter starting from a state at rest): runs on.
+    assert settle.is_settled(w(6e-9, 4e-6), w(2e-9, 1e-6), s)[0] is False, "growth below the floors"
     assert settle.relative_change(1.1, 1.0) == pytest.approx(0.1 / 1.1), "positive while growing"
     assert settle.relative_change(1.0, 1.1) == pytest.approx(-0.1 / 1.1)
 

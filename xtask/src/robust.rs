@@ -1,7 +1,7 @@
 //! `cargo xtask valgrind` and `cargo xtask soak`: memory checks of the built FMU.
 //!
-//! - `valgrind`: the FMU integration tests (tests/fmu_import.rs, tests/fmu_robustness.rs
-//!   and a shortened tests/fmu_fuzz.rs) under valgrind memcheck, which watches every
+//! - `valgrind`: the FMU integration tests (tests/fmu_import.rs, tests/fmu_robustness.rs,
+//!   tests/fmu_threads.rs and a shortened tests/fmu_fuzz.rs) under valgrind memcheck, which watches every
 //!   access and allocation of the FMU's shared library: fails on any memcheck error
 //!   (invalid read/write, use of uninitialised values, invalid free) and on memory
 //!   definitely or indirectly lost.
@@ -27,6 +27,12 @@ pub struct ValgrindArgs {
     /// Fuzzed sequences under valgrind (the normal run does 300).
     #[arg(long, default_value_t = 20)]
     pub fuzz_sequences: u32,
+    /// Only these test targets (comma-separated; default: all four).
+    #[arg(long, value_delimiter = ',')]
+    pub tests: Vec<String>,
+    /// Also trace the blocks still reachable at exit (where they were allocated).
+    #[arg(long)]
+    pub reachable: bool,
 }
 
 /// Options of `cargo xtask soak`.
@@ -124,7 +130,13 @@ fn summary(log: &str) -> Summary {
 pub fn valgrind(args: &ValgrindArgs) -> Result<(), String> {
     ensure_valgrind()?;
     let fmu = fmu::build()?;
-    let exes = test_executables(&["fmu_import", "fmu_robustness", "fmu_fuzz"])?;
+    let all = ["fmu_import", "fmu_robustness", "fmu_threads", "fmu_fuzz"];
+    let chosen: Vec<&str> =
+        if args.tests.is_empty() { all.to_vec() } else { args.tests.iter().map(String::as_str).collect() };
+    if let Some(t) = chosen.iter().find(|t| !all.contains(t)) {
+        return Err(format!("unknown test target {t}; known: {}", all.join(", ")));
+    }
+    let exes = test_executables(&chosen)?;
     let dir = crate::target_dir().join("valgrind");
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
     let mut failed = Vec::new();
@@ -136,7 +148,7 @@ pub fn valgrind(args: &ValgrindArgs) -> Result<(), String> {
             .args([
                 "--tool=memcheck",
                 "--leak-check=full",
-                "--show-leak-kinds=definite,indirect",
+                if args.reachable { "--show-leak-kinds=all" } else { "--show-leak-kinds=definite,indirect" },
                 "--errors-for-leak-kinds=definite,indirect",
                 "--error-exitcode=99",
                 "--num-callers=30",
