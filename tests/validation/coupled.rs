@@ -596,3 +596,44 @@ fn fig8_free_vibration_frequency_decay_and_phase() {
     );
     assert!(z_a > z_v && z_a < z_v + 0.05, "aero: ζ in air {z_a:.4} vs vacuum {z_v:.4}");
 }
+
+/// The `fast` preset's contract (issue 3): at 17 m/s its limit cycle stays within 5 %
+/// of the `paper` preset's in frequency and RMS voltage (and RMS tip displacement).
+/// Reference: the `paper` preset (52 × 14 panels, free wake, 13 elements, Δt = 1e-4 s)
+/// at 17 m/s, R = 1 MΩ, §3.2 start, statistics over the last 0.4 s of 1.0 s
+/// (`examples/flutter_probe.rs`, README "Flutter of the paper's harvester"): f 26.151 Hz,
+/// RMS tip 28.05 mm, RMS V 14.718 V. That run takes ~200 s of CPU, so its numbers are
+/// stated here, not recomputed. Measured for `fast`: +3.9 %, −1.8 %, +3.6 %; tolerance
+/// 5 %. Suspect the `fast` preset (`src/presets.rs`), `aero::solver`
+/// (FrozenLatticeWithinStep, prescribed wake) or `coupled::monitor` on failure.
+#[test]
+fn fast_preset_limit_cycle_is_within_five_percent_of_the_paper_preset() {
+    let mut cfg = preset("fast").unwrap();
+    cfg.fluid.flow_speed = 17.0;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: 17.0, circuit };
+    let dt = cfg.solver.time_step;
+    let (mut tip, mut v) = (WindowMonitor::new(0.4), WindowMonitor::new(0.4));
+    for k in 0..(1.0 / dt).round() as usize {
+        h.step(&inputs, dt).unwrap_or_else(|e| panic!("fast preset: step {k}: {e}"));
+        let s = h.snapshot(circuit);
+        tip.push(s.time, s.tip_displacement);
+        v.push(s.time, s.circuit.voltage);
+    }
+    let (f, x, u) = (tip.frequency(), tip.rms(), v.rms());
+    let e = |a: f64, b: f64| a / b - 1.0;
+    println!(
+        "fast preset at 17 m/s: f {f:.4} Hz ({:+.2} %), RMS tip {x:.5} m ({:+.2} %), RMS V {u:.4} V ({:+.2} %)",
+        100.0 * e(f, 26.151),
+        100.0 * e(x, 0.02805),
+        100.0 * e(u, 14.718)
+    );
+    for (name, got, want) in [("frequency", f, 26.151), ("RMS tip", x, 0.02805), ("RMS voltage", u, 14.718)] {
+        assert!(
+            e(got, want).abs() < 0.05,
+            "presets (fast) / aero::solver: {name} {got} is {:+.2} % from the paper preset's {want}",
+            100.0 * e(got, want)
+        );
+    }
+}
