@@ -153,6 +153,10 @@ pub fn valgrind(args: &ValgrindArgs) -> Result<(), String> {
                 "--error-exitcode=99",
                 "--num-callers=30",
             ])
+            .arg(format!(
+                "--suppressions={}",
+                Path::new(env!("CARGO_MANIFEST_DIR")).join("valgrind.supp").display()
+            ))
             .arg(format!("--log-file={}", log.display()))
             .arg(&exe)
             .args(["--test-threads=1"])
