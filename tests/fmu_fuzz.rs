@@ -331,15 +331,18 @@ fn op() -> impl Strategy<Value = Op> {
         30 => (prop_oneof![30 => Just(None), 1 => prop::sample::select(vec![1.0, -1e-3, 1e-7, f64::NAN, f64::INFINITY]).prop_map(Some)],
                step_size())
             .prop_flat_map(|(dt_off, h)| prop::bool::weighted(0.5).prop_map(move |recover| Op::DoStep { dt_off, h, recover })),
-        4 => prop_oneof![6 => 0.0..16.0f64, 4 => 60.0..100.0f64].prop_map(Op::SetFlow),
+        5 => prop_oneof![6 => 0.0..16.0f64, 4 => 60.0..100.0f64].prop_map(Op::SetFlow),
         3 => (slot.clone(), prop::bool::weighted(0.05)).prop_map(|(slot, null)| Op::GetState { slot, null }),
         3 => (slot.clone(), prop::bool::weighted(0.15)).prop_map(|(slot, stale)| Op::SetState { slot, stale }),
         2 => (slot.clone(), prop::bool::weighted(0.05)).prop_map(|(slot, null)| Op::FreeState { slot, null }),
         1 => (slot.clone(), prop::bool::weighted(0.2)).prop_map(|(slot, null)| Op::StateSize { slot, null }),
         4 => (slot.clone(), prop::bool::weighted(0.1), prop::bool::weighted(0.05))
             .prop_map(|(slot, short, null)| Op::Serialize { slot, short, null }),
-        4 => (prop_oneof![
-                6 => slot.clone().prop_map(Blob::Good),
+        // Weighted so that intact blobs of serialized states are deserialized often
+        // enough for the coverage floor below (the stream of ops shifts with the
+        // variable list).
+        6 => (prop_oneof![
+                9 => slot.clone().prop_map(Blob::Good),
                 3 => (slot.clone(), any::<usize>(), 0..8u8).prop_map(|(s, i, b)| Blob::Flipped(s, i, b)),
                 1 => (slot.clone(), 0.0..1.0f64).prop_map(|(s, f)| Blob::Truncated(s, f)),
                 1 => prop::collection::vec(any::<u8>(), 0..64).prop_map(Blob::Random),
