@@ -78,8 +78,9 @@ struct Work {
     lu: Option<PartialPivLu<f64>>,
     shed_unit: Vec<[f64; 3]>,
     w_committed: Vec<[f64; 3]>,
+    /// The step (generation, Δt, free stream) that `w_committed`, and the lattice's
+    /// AIC/LU/shed velocities built with it, belong to; `None` after a steady solve.
     w_generation: Option<(u64, u64, [u64; 3])>,
-    lattice_step: Option<(u64, u64, [u64; 3])>,
     generation: u64,
     shed_n: Vec<f64>,
     rhs: Vec<f64>,
@@ -178,7 +179,6 @@ impl Uvlm {
         self.work.trial_valid = false;
         self.work.key.clear();
         self.work.w_generation = None;
-        self.work.lattice_step = None;
     }
 
     /// Sets the fluid density [kg/m³] (0: zero loads; the wake still evolves).
@@ -317,7 +317,7 @@ impl Uvlm {
             matches!(mode, Mode::Unsteady { policy: WakeInfluence::FrozenLatticeWithinStep, .. })
                 && w.lu.is_some()
                 && step_key.is_some()
-                && w.lattice_step == step_key;
+                && w.w_generation == step_key;
 
         let size = lay.size();
         let sw = 2 * n + 1;
@@ -391,7 +391,6 @@ impl Uvlm {
                 }
                 w.w_generation = step_key;
             }
-            w.lattice_step = step_key;
             w.key = key;
         }
 
