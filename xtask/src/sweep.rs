@@ -394,12 +394,35 @@ pub struct Outcome {
     pub out: PathBuf,
 }
 
+/// The specification `python -m flutter_sweep` reads (`spec.json`).
+pub fn spec(sweeps: &[Sweep]) -> Value {
+    json!({ "sweeps": sweeps.iter().map(Sweep::to_json).collect::<Vec<_>>() })
+}
+
+/// The results already in `out`, without running anything, provided that `out`'s
+/// `spec.json` is exactly the specification of `sweeps` (same presets, fixed values,
+/// axes, series and settling): otherwise the figures and report drawn from them
+/// would describe another command.
+pub fn reuse(sweeps: &[Sweep], out: &Path) -> Result<Outcome, String> {
+    let path = out.join("spec.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let found: Value = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    if found != spec(sweeps) {
+        return Err(format!(
+            "{} is the specification of another command (other preset, axes, series or settling): \
+             give the options of the run that wrote it, or run it again",
+            path.display()
+        ));
+    }
+    read_results(out)
+}
+
 /// Builds the FMU and the venv, runs the sweeps, returns the results.
 pub fn execute(sweeps: &[Sweep], execution: &Execution, out: &Path) -> Result<Outcome, String> {
     let fmu = crate::fmu::build()?;
     let python = crate::python_venv()?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let spec = json!({ "sweeps": sweeps.iter().map(Sweep::to_json).collect::<Vec<_>>() });
+    let spec = spec(sweeps);
     let spec_path = out.join("spec.json");
     std::fs::write(&spec_path, serde_json::to_string_pretty(&spec).map_err(|e| e.to_string())?)
         .map_err(|e| format!("{}: {e}", spec_path.display()))?;
