@@ -39,6 +39,11 @@ fn main() {
         cfg.aero.free_wake = false;
     }
     let mut h = Harvester::new(&cfg).unwrap();
+    if let Ok(d) = std::env::var("DRAG") {
+        // a dead axial load of this total [N], distributed uniformly in +x
+        let g = h.beam().distributed_load([d.parse().unwrap(), 0.0]);
+        h.add_beam_load(g, None).unwrap();
+    }
 
     let dt = cfg.solver.time_step;
     let circuit = h.resistive(cfg.circuit.load_resistance);

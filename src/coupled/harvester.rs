@@ -292,6 +292,28 @@ impl Harvester {
         self.wake_policy = policy;
     }
 
+    /// Adds a constant generalised load to the beam, active on `window` = [start, end)
+    /// or always (see [`BeamModel::add_load`]); e.g.
+    /// `h.beam().distributed_load([d, 0.0])` for a dead axial load of total `d`.
+    /// For studies of loads the model does not have, such as the viscous drag the
+    /// inviscid UVLM leaves out (the paper's §3.2 explanation of its frequency gap).
+    /// The load is not part of the configuration, of the FMU or of its saved state.
+    pub fn add_beam_load(
+        &mut self,
+        force: Vec<f64>,
+        window: Option<(f64, f64)>,
+    ) -> Result<(), HarvesterError> {
+        if force.len() != self.beam.dim() {
+            return Err(HarvesterError::Config(format!(
+                "beam load of {} entries for {} beam coordinates",
+                force.len(),
+                self.beam.dim()
+            )));
+        }
+        self.beam.add_load(force, window);
+        Ok(())
+    }
+
     /// The configuration.
     pub fn config(&self) -> &HarvesterConfig {
         &self.config
@@ -728,4 +750,51 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An axial dead load on the bare beam in vacuum (no patch, no fluid): the beam
+    /// stays straight and settles on the static stretch of a bar under a uniform
+    /// axial load, u(L) = D L / (2 EA) (exact in the cubic ANCF element: the strain
+    /// is linear in x).
+    #[test]
+    fn an_added_axial_beam_load_stretches_the_beam_by_dl_over_2ea() {
+        let mut cfg = HarvesterConfig::paper_default();
+        cfg.fluid.density = 0.0;
+        cfg.patch.length = 0.0;
+        cfg.beam.elements = 4;
+        cfg.excitation.force = 0.0;
+        let mut h = Harvester::new(&cfg).unwrap();
+        assert!(h.add_beam_load(vec![0.0; 3], None).is_err(), "coupled::harvester: a wrong-sized load");
+        let d = 0.1;
+        let g = h.beam().distributed_load([d, 0.0]);
+        h.add_beam_load(g, None).unwrap();
+        let inputs = StepInputs { flow_speed: 0.0, circuit: h.resistive(1e6) };
+        // The step load sets the axial modes ringing; they are barely damped (the
+        // Rayleigh β acts on the bending stiffness), so the static stretch is taken
+        // as the middle of the tip's range over the last 400 steps (40 ms, ~100
+        // periods of the first axial mode), after 0.36 s of decay.
+        let l = cfg.beam.length;
+        let n = h.beam().dim();
+        let (mut lo, mut hi, mut z) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for k in 0..4000 {
+            h.step(&inputs, 1e-4).unwrap();
+            let tip = h.beam().position(&h.state().structure.q[..n], l);
+            if k >= 3600 {
+                (lo, hi) = (lo.min(tip[0] - l), hi.max(tip[0] - l));
+            }
+            z = z.max(tip[1].abs());
+        }
+        let expected = d * l / (2.0 * h.beam().sections.bare.ea);
+        let stretch = 0.5 * (lo + hi);
+        assert!(
+            (stretch / expected - 1.0).abs() < 2e-3,
+            "coupled::harvester / beam::model: tip stretch {stretch:e} m (range {lo:e} to {hi:e}) against \
+             D L/(2EA) = {expected:e} m"
+        );
+        assert!(z < 1e-12, "coupled::harvester: an axial load bent the beam ({z:e} m)");
+    }
 }
