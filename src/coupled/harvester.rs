@@ -775,8 +775,9 @@ mod tests {
         let inputs = StepInputs { flow_speed: 0.0, circuit: h.resistive(1e6) };
         // The step load sets the axial modes ringing; they are barely damped (the
         // Rayleigh β acts on the bending stiffness), so the static stretch is taken
-        // as the middle of the tip's range over the last 400 steps (40 ms, ~100
-        // periods of the first axial mode), after 0.36 s of decay.
+        // as the middle of the tip's range over the last 400 steps (40 ms, many
+        // periods of the axial modes: the first is near 3.8 kHz), after 0.36 s of
+        // decay.
         let l = cfg.beam.length;
         let n = h.beam().dim();
         let (mut lo, mut hi, mut z) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
