@@ -22,8 +22,9 @@ use crate::target_dir;
 
 #[derive(Args, Debug)]
 pub struct PaperArgs {
-    /// Preset of the flutter runs: paper (Tables 2–3: ~3–4 min of wall time per
-    /// simulated second per point) or coarse (minutes for the whole command).
+    /// Preset of the flutter runs: paper (Tables 2–3: 4–8 min of wall time per
+    /// simulated second per point on a 2-worker LocalCluster, measured), medium (its
+    /// run with 11 speeds: 56 min), fast (54 points: 51 s) or coarse (--quick: 2 min).
     #[arg(long, default_value = "paper")]
     pub preset: String,
     /// Fewer points and shorter runs: checks the pipeline, is not the reproduction.
