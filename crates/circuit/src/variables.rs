@@ -507,15 +507,17 @@ pub fn model_description() -> ModelDescription<'static> {
         model_name: MODEL_NAME,
         model_identifier: MODEL_IDENTIFIER,
         guid: guid(),
-        description: "Full-bridge Schottky rectifier, storage capacitor and load on a piezoelectric patch's Norton \
-                      equivalent (C^S and r): the circuit side of FlutterHarvester's Norton port",
+        description:
+            "Full-bridge Schottky rectifier, storage capacitor and load on a piezoelectric patch's Norton \
+                      equivalent (C^S and r): the circuit side of FlutterHarvester's Norton port"
+                .to_owned(),
         generation_tool: format!("flutter_circuit {} (cargo xtask codegen)", env!("CARGO_PKG_VERSION")),
         version: env!("CARGO_PKG_VERSION"),
         units: UNITS,
         enumerations: ENUMERATIONS,
         default_experiment: DEFAULT_EXPERIMENT,
         // The initial state is the parameters' (V = 0, V_st = storage.initial_voltage).
-        initial_depends_on_inputs: false,
+        initial_inputs: &[],
         variables: VARIABLES
             .iter()
             .map(|v| ScalarVariable {

@@ -9,8 +9,10 @@
 //! `continuous` (Real) or `discrete` and `calculated`. Every output is an initial
 //! unknown; its `dependencies` in `Outputs` are the inputs it depends on directly at a
 //! communication point (empty: none, no direct feedthrough), in `InitialUnknowns`
-//! they are every parameter, and every input unless the model says its initial
-//! unknowns ignore them ([`ModelDescription::initial_depends_on_inputs`]).
+//! they are every parameter, those direct dependencies and the inputs the model's
+//! initial state is built from ([`ModelDescription::initial_inputs`]); a calculated
+//! parameter depends on the parameters only. Only the display units some variable
+//! is shown in are written.
 
 use std::io;
 
@@ -79,10 +81,24 @@ pub enum Type {
         /// Start value.
         start: Option<i32>,
     },
+    /// `Integer`.
+    Integer {
+        /// Inclusive bounds.
+        min: Option<i32>,
+        /// Inclusive bounds.
+        max: Option<i32>,
+        /// Start value.
+        start: Option<i32>,
+    },
     /// `Boolean`.
     Boolean {
         /// Start value.
         start: Option<bool>,
+    },
+    /// `String`.
+    String {
+        /// Start value.
+        start: Option<String>,
     },
 }
 
@@ -113,7 +129,7 @@ pub struct ModelDescription<'a> {
     /// `guid`.
     pub guid: String,
     /// `description`.
-    pub description: &'a str,
+    pub description: String,
     /// `generationTool`.
     pub generation_tool: String,
     /// `version`.
@@ -126,10 +142,11 @@ pub struct ModelDescription<'a> {
     pub default_experiment: [f64; 3],
     /// The variables, in `ModelVariables` order.
     pub variables: Vec<ScalarVariable>,
-    /// Whether the initial unknowns depend on the inputs' start values (or only on the
-    /// parameters): a model whose initial outputs ignore its inputs says so, so that
-    /// an importer sees no algebraic loop at initialization through its links.
-    pub initial_depends_on_inputs: bool,
+    /// The inputs (by name) whose start values every output's initial value depends
+    /// on, beside the parameters and its direct dependencies: a model whose initial
+    /// outputs ignore its inputs lists none, so that an importer sees no algebraic loop
+    /// at initialization through its links.
+    pub initial_inputs: &'a [&'a str],
 }
 
 /// A Real in the shortest form that parses back to the same `f64`.
@@ -179,7 +196,7 @@ impl ModelDescription<'_> {
             ("fmiVersion", "2.0".to_owned()),
             ("modelName", self.model_name.to_owned()),
             ("guid", self.guid.clone()),
-            ("description", self.description.to_owned()),
+            ("description", self.description.clone()),
             ("generationTool", self.generation_tool.clone()),
             ("version", self.version.to_owned()),
             ("variableNamingConvention", "structured".to_owned()),
@@ -245,7 +262,13 @@ impl ModelDescription<'_> {
                     .collect();
                 w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
                     w.create_element("BaseUnit").with_attributes(attrs(&base)).write_empty()?;
-                    for (name, factor) in unit.display {
+                    let shown = |name: &str| {
+                        self.variables.iter().any(|v| {
+                            matches!(v.ty, Type::Real { unit: Some(u), display_unit: Some(d), .. }
+                                if u == unit.name && d == name)
+                        })
+                    };
+                    for (name, factor) in unit.display.iter().filter(|(name, _)| shown(name)) {
                         w.create_element("DisplayUnit")
                             .with_attribute(("name", *name))
                             .with_attribute(("factor", fmt_real(*factor).as_str()))
@@ -318,20 +341,30 @@ impl ModelDescription<'_> {
             indices.dedup();
             indices.iter().map(usize::to_string).collect::<Vec<_>>().join(" ")
         };
-        let knowns: Vec<usize> = (self.variables.iter().enumerate())
-            .filter(|(_, v)| {
-                v.causality == Causality::Parameter
-                    || (self.initial_depends_on_inputs && v.causality == Causality::Input)
-            })
+        let parameters: Vec<usize> = (self.variables.iter().enumerate())
+            .filter(|(_, v)| v.causality == Causality::Parameter)
             .map(|(i, _)| i + 1)
             .collect();
+        let direct = |v: &ScalarVariable| -> Vec<usize> {
+            v.direct_dependencies.iter().map(|d| self.index_of(d)).collect()
+        };
         let outputs: Vec<(usize, String)> = (self.variables.iter().enumerate())
             .filter(|(_, v)| v.causality == Causality::Output)
-            .map(|(i, v)| (i + 1, list(v.direct_dependencies.iter().map(|d| self.index_of(d)).collect())))
+            .map(|(i, v)| (i + 1, list(direct(v))))
             .collect();
-        let initial: Vec<usize> = (self.variables.iter().enumerate())
-            .filter(|(_, v)| matches!(v.causality, Causality::Output | Causality::CalculatedParameter))
-            .map(|(i, _)| i + 1)
+        let initial: Vec<(usize, String)> = (self.variables.iter().enumerate())
+            .filter_map(|(i, v)| {
+                let mut known = parameters.clone();
+                match v.causality {
+                    Causality::Output => {
+                        known.extend(direct(v));
+                        known.extend(self.initial_inputs.iter().map(|d| self.index_of(d)));
+                    }
+                    Causality::CalculatedParameter => {}
+                    Causality::Parameter | Causality::Input => return None,
+                }
+                Some((i + 1, list(known)))
+            })
             .collect();
         w.create_element("ModelStructure").write_inner_content(|w| {
             w.create_element("Outputs").write_inner_content(|w| {
@@ -344,10 +377,10 @@ impl ModelDescription<'_> {
                 Ok(())
             })?;
             w.create_element("InitialUnknowns").write_inner_content(|w| {
-                for i in &initial {
+                for (i, known) in &initial {
                     w.create_element("Unknown")
                         .with_attribute(("index", i.to_string().as_str()))
-                        .with_attribute(("dependencies", list(knowns.clone()).as_str()))
+                        .with_attribute(("dependencies", known.as_str()))
                         .write_empty()?;
                 }
                 Ok(())
@@ -397,9 +430,19 @@ fn type_attributes(ty: &Type) -> (&'static str, Vec<(&'static str, String)>) {
             a.extend(start.map(|x| ("start", x.to_string())));
             ("Enumeration", a)
         }
+        Type::Integer { min, max, start } => {
+            a.extend(min.map(|x| ("min", x.to_string())));
+            a.extend(max.map(|x| ("max", x.to_string())));
+            a.extend(start.map(|x| ("start", x.to_string())));
+            ("Integer", a)
+        }
         Type::Boolean { start } => {
             a.extend(start.map(|x| ("start", x.to_string())));
             ("Boolean", a)
+        }
+        Type::String { start } => {
+            a.extend(start.clone().map(|x| ("start", x)));
+            ("String", a)
         }
     }
 }
@@ -410,7 +453,22 @@ mod tests {
 
     #[test]
     fn reals_are_written_so_that_they_parse_back_exactly() {
-        for x in [0.0, 1.0, -2.5, 1e15, 2.5e-4, 0.829e-9, 4e8, 1.26e8, 7.409e-8, f64::MIN_POSITIVE] {
+        for x in [
+            0.0,
+            1.0,
+            -2.5,
+            1e15,
+            2.5e-4,
+            1.3e-4,
+            0.13 * 1.5,
+            5.4e9,
+            1.14e-10,
+            0.829e-9,
+            4e8,
+            1.26e8,
+            7.409e-8,
+            f64::MIN_POSITIVE,
+        ] {
             assert_eq!(fmt_real(x).parse::<f64>().unwrap(), x, "{}", fmt_real(x));
         }
     }

@@ -27,8 +27,9 @@ mod doc;
 mod variant;
 mod xml;
 pub use doc::{DOCUMENTATION_PATH, documentation_html};
+pub use fmi2_slave::description::{Causality, EnumType, Unit, fmt_real};
 pub use variant::{VARIANTS, Variant, generic};
-pub use xml::{LOG_CATEGORIES, UNITS, Unit};
+pub use xml::{LOG_CATEGORIES, UNITS};
 
 /// An FMI value reference.
 pub type ValueReference = u32;
@@ -94,17 +95,6 @@ impl Default for Parameters {
     fn default() -> Self {
         Self::from_preset(flutter_physics::presets::PRESETS[0].0).expect("the default preset exists")
     }
-}
-
-/// An FMI 2.0 enumeration type (items numbered from 1).
-#[derive(Debug)]
-pub struct EnumType {
-    /// The `SimpleType` name.
-    pub name: &'static str,
-    /// What it is.
-    pub description: &'static str,
-    /// Item names and descriptions; item `i` (0-based) has value `i + 1`.
-    pub items: &'static [(&'static str, &'static str)],
 }
 
 /// [`EndCondition`] as an enumeration.
@@ -179,19 +169,6 @@ pub enum BaseType {
     Boolean,
     /// fmi2String.
     String,
-}
-
-/// FMI causality.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Causality {
-    /// Fixed parameter.
-    Parameter,
-    /// Input.
-    Input,
-    /// Output.
-    Output,
-    /// Calculated parameter.
-    CalculatedParameter,
 }
 
 /// One model variable.
@@ -952,15 +929,6 @@ pub fn vr(name: &str) -> ValueReference {
     by_name(name).unwrap_or_else(|| panic!("no variable called {name}")).vr
 }
 
-/// A Real in the shortest form that parses back to the same `f64`.
-pub fn fmt_real(x: f64) -> String {
-    if x != 0.0 && !(1e-3..1e7).contains(&x.abs()) {
-        return format!("{x:e}");
-    }
-    let s = format!("{x:?}");
-    s.strip_suffix(".0").map(str::to_owned).unwrap_or(s)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -972,13 +940,6 @@ mod tests {
         let names: BTreeSet<_> = VARIABLES.iter().map(|v| v.name).collect();
         assert_eq!(vrs.len(), VARIABLES.len(), "duplicate value reference in VARIABLES");
         assert_eq!(names.len(), VARIABLES.len(), "duplicate name in VARIABLES");
-    }
-
-    #[test]
-    fn reals_are_written_so_that_they_parse_back_exactly() {
-        for x in [0.0, 1.0, -2.5, 1e15, 2.5e-4, 1.3e-4, 0.13 * 1.5, 5.4e9, 1.14e-10, f64::MIN_POSITIVE] {
-            assert_eq!(fmt_real(x).parse::<f64>().unwrap(), x, "{}", fmt_real(x));
-        }
     }
 
     #[test]

@@ -15,7 +15,6 @@
 
 use super::{Access, Parameters, VARIABLES, Variable, fmt_real};
 use crate::model::Inputs;
-use crate::model::state::fnv1a64;
 
 /// One FMU: the preset whose values are its start values, its names and its default
 /// experiment.
@@ -144,16 +143,7 @@ impl Variant {
                 self.start_value(v)
             );
         }
-        let a = fnv1a64(s.as_bytes());
-        let b = fnv1a64(format!("{s}#").as_bytes());
-        format!(
-            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-            a >> 32,
-            (a >> 16) & 0xffff,
-            a & 0xffff,
-            b >> 48,
-            b & 0xffff_ffff_ffff
-        )
+        fmi2_slave::description::guid_of(&s)
     }
 
     /// The path of the committed model description, relative to the workspace root.
