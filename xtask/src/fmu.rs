@@ -197,7 +197,11 @@ fn collect(base: &Path, dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), String
 
 /// Unpacks the FMU into target/fmu/unpacked and returns that directory.
 pub fn unpack(fmu: &Path) -> Result<PathBuf, String> {
-    let dir = target_dir().join("fmu").join("unpacked");
+    unpack_into(fmu, target_dir().join("fmu").join("unpacked"))
+}
+
+/// Unpacks the FMU into `dir` (emptied first) and returns it.
+pub fn unpack_into(fmu: &Path, dir: PathBuf) -> Result<PathBuf, String> {
     let _ = std::fs::remove_dir_all(&dir);
     let file = std::fs::File::open(fmu).map_err(|e| format!("{}: {e}", fmu.display()))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| e.to_string())?;

@@ -16,6 +16,7 @@ mod progress;
 mod robust;
 mod run;
 mod sweep;
+mod wind;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "FlutterHarvester build, test and packaging tasks")]
@@ -53,6 +54,10 @@ enum Task {
     /// 1e5 tiny steps of the coarse preset through the FMI interface (with state
     /// save/restore): prints the resident memory at intervals, fails if it grows.
     Soak(robust::SoakArgs),
+    /// A preset's FMU driven by a wind record (IEC 61400-1 Kaimal turbulence,
+    /// calm-gust, step) at a fixed communication step: how far it gets, RMS voltage,
+    /// energy; CSV in target/wind.
+    Wind(wind::WindArgs),
 }
 
 /// Shared by `run` and the packager's reference run (which gives every field; `None`
@@ -91,6 +96,7 @@ fn main() -> ExitCode {
         Task::Paper(args) => paper::run(&args),
         Task::Valgrind(args) => robust::valgrind(&args),
         Task::Soak(args) => robust::soak(&args),
+        Task::Wind(args) => wind::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

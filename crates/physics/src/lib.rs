@@ -11,7 +11,8 @@
 //!
 //! configured by [`config::HarvesterConfig`] and the named [`presets`]. [`signal`]
 //! measures an oscillation: its frequency and the whole periods its RMS values are
-//! taken over.
+//! taken over. [`wind`] makes the wind records that drive the flow speed (IEC
+//! 61400-1 Kaimal turbulence, calm–gust schedules).
 //!
 //! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
 //! circuit) per step → outputs.
@@ -37,5 +38,6 @@ pub mod coupled;
 pub mod piezo;
 pub mod presets;
 pub mod signal;
+pub mod wind;
 
 pub use config::HarvesterConfig;

@@ -1,0 +1,135 @@
+//! `cargo xtask wind`: a preset's FMU driven by a wind record (`flutter_physics::wind`)
+//! through its FMI interface, the way a power-management simulation drives it: a
+//! fixed communication step, `flow_speed` set before every `fmi2DoStep` to the
+//! record's value at the step's start. Prints how far the run got (the first discard,
+//! if any), the RMS voltage and the energy into the load; writes the trace as CSV.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+use flutter_harvester::variables::{self, Variant};
+use flutter_physics::wind::{self, Kaimal, Record};
+use fmi2_host::import::Fmu;
+use fmi2_slave::types::FMI2_DISCARD;
+
+use crate::target_dir;
+
+#[derive(Args, Debug)]
+pub struct WindArgs {
+    /// Preset (its own FMU, whose start values are the preset's).
+    #[arg(long, default_value = "fast")]
+    pub preset: String,
+    /// The record: `kaimal:<mean speed m/s>` (IEC 61400-1 Kaimal, 20 % turbulence,
+    /// 10 m height), `calm-gust` (0 m/s 5 s, up to 30 m/s in 2 s, 10 s, down in 2 s,
+    /// repeated) or `step` (0 m/s for 5 s, then 25 m/s).
+    #[arg(long, default_value = "kaimal:15")]
+    pub record: String,
+    /// Seed of the turbulence's phases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Simulated time [s] (at most the record's length).
+    #[arg(long, default_value_t = 60.0)]
+    pub duration: f64,
+    /// Communication step [s].
+    #[arg(long, default_value_t = 1e-3)]
+    pub step: f64,
+    /// Output directory for wind-<preset>-<record>.csv (default: target/wind).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Turbulence intensity of the `kaimal:` records (issue 15: 20 %).
+pub const TURBULENCE_INTENSITY: f64 = 0.2;
+
+/// The record named `name`, at least `duration` long, sampled at 1 ms.
+pub fn record(name: &str, duration: f64, seed: u64) -> Result<Record, String> {
+    const DT: f64 = 1e-3;
+    if let Some(v) = name.strip_prefix("kaimal:") {
+        let v: f64 = v.parse().map_err(|e| format!("--record {name}: {e}"))?;
+        return Ok(Kaimal::at_reference_height(v, TURBULENCE_INTENSITY).record(duration, DT, seed));
+    }
+    match name {
+        "calm-gust" => Ok(wind::calm_gust((duration / 19.0).ceil() as usize, DT)),
+        "step" => Ok(wind::step(duration, DT)),
+        _ => Err(format!("--record {name}: expected kaimal:<m/s>, calm-gust or step")),
+    }
+}
+
+pub fn run(args: &WindArgs) -> Result<(), String> {
+    let variant =
+        Variant::by_preset(&args.preset).ok_or_else(|| format!("no FMU for preset {}", args.preset))?;
+    let record = record(&args.record, args.duration, args.seed)?;
+    let (mean, std) = record.mean_and_std();
+    eprintln!(
+        "==> {} on {}: {} s of wind, mean {mean:.3} m/s, std {std:.3} m/s, max {:.3} m/s ({} samples clipped at 0)",
+        args.preset,
+        args.record,
+        args.duration,
+        record.speed.iter().cloned().fold(0.0, f64::max),
+        record.clipped
+    );
+    crate::fmu::build()?;
+    let dir = target_dir().join("fmu").join(format!("unpacked-{}", variant.model_name));
+    let dir = crate::fmu::unpack_into(&crate::fmu::fmu_path_of(variant), dir)?;
+    let so = dir.join("binaries").join("linux64").join(format!("{}.so", variant.model_identifier));
+    let fmu = Fmu::load(&so)?;
+    let mut slave = fmu.instantiate("xtask-wind", &variant.guid(), false)?;
+    let vr = variables::vr;
+    slave.setup_experiment(0.0, Some(args.duration))?;
+    slave.set_real(&[vr("flow_speed")], &[record.at(0.0)])?;
+    slave.enter_initialization_mode()?;
+    slave.exit_initialization_mode()?;
+
+    let out_vrs = [vr("tip_displacement"), vr("voltage"), vr("power")];
+    let mut values = [0.0; 3];
+    let mut rows: Vec<[f64; 5]> = Vec::new();
+    let n = (args.duration / args.step).round() as u64;
+    let clock = Instant::now();
+    let (mut t, mut discard) = (0.0, None);
+    for k in 0..n {
+        let u = record.at(t);
+        slave.set_real(&[vr("flow_speed")], &[u])?;
+        let t_next = (k + 1) as f64 * args.step;
+        if slave.do_step(t, t_next - t)? == FMI2_DISCARD {
+            let log: Vec<String> = slave.take_log().into_iter().map(|l| l.2).collect();
+            discard = Some(log.join("; "));
+            break;
+        }
+        t = t_next;
+        slave.get_real(&out_vrs, &mut values)?;
+        rows.push([t, u, values[0], values[1], values[2]]);
+    }
+    let wall = clock.elapsed().as_secs_f64();
+    slave.terminate()?;
+
+    let out = args.out.clone().unwrap_or_else(|| target_dir().join("wind"));
+    std::fs::create_dir_all(&out).map_err(|e| e.to_string())?;
+    let csv = out.join(format!("wind-{}-{}.csv", args.preset, args.record.replace(':', "")));
+    write_csv(&csv, &rows)?;
+    let finite = rows.iter().all(|r| r.iter().all(|x| x.is_finite()));
+    let rms_voltage = (rows.iter().map(|r| r[3] * r[3]).sum::<f64>() / rows.len().max(1) as f64).sqrt();
+    let energy: f64 = rows.iter().map(|r| r[4] * args.step).sum();
+    println!(
+        "{} | {} | reached {t:.3} s of {} s | {} | RMS voltage {rms_voltage:.3} V | energy {:.4} mJ | \
+         outputs finite: {finite} | {wall:.1} s wall",
+        args.preset,
+        args.record,
+        args.duration,
+        discard.as_ref().map_or("no discard".to_owned(), |m| format!("DISCARD: {m}")),
+        energy * 1e3
+    );
+    println!("wrote {}", csv.display());
+    Ok(())
+}
+
+fn write_csv(path: &std::path::Path, rows: &[[f64; 5]]) -> Result<(), String> {
+    let io = |e: std::io::Error| format!("{}: {e}", path.display());
+    let mut f = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    writeln!(f, "time,flow_speed,tip_displacement,voltage,power").map_err(io)?;
+    for r in rows {
+        writeln!(f, "{:e},{:e},{:e},{:e},{:e}", r[0], r[1], r[2], r[3], r[4]).map_err(io)?;
+    }
+    f.flush().map_err(io)
+}
