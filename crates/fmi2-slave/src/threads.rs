@@ -10,7 +10,10 @@
 //!
 //! Elsewhere than on Unix, [`spawn`] is `std::thread::Builder::spawn`.
 
+use std::cell::RefCell;
 use std::io;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// A thread started by [`spawn`]: [`JoinHandle::join`] waits until it has ended (its
 /// thread-local destructors included). Dropped without `join`, the thread is detached.
@@ -20,6 +23,27 @@ pub struct JoinHandle {
     thread: Option<libc::pthread_t>,
     #[cfg(not(unix))]
     thread: Option<std::thread::JoinHandle<()>>,
+}
+
+/// Adds 1 to `counter` when the calling thread has really ended: as its thread-local
+/// destructors run, which is before it can be joined. For tests that the threads of a
+/// pool end (and do not merely stop working). Called twice on one thread, only the
+/// second counter counts.
+pub fn count_exit(counter: Arc<AtomicUsize>) {
+    EXIT_MARK.with(|m| *m.borrow_mut() = Some(ExitMark(counter)));
+}
+
+/// Counts into its counter on drop (see [`count_exit`]).
+struct ExitMark(Arc<AtomicUsize>);
+
+impl Drop for ExitMark {
+    fn drop(&mut self) {
+        self.0.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+thread_local! {
+    static EXIT_MARK: RefCell<Option<ExitMark>> = const { RefCell::new(None) };
 }
 
 /// Starts a thread called `name` (at most 15 bytes are shown by the OS) that runs `f`.
@@ -126,20 +150,6 @@ mod imp {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
-    struct ExitMark(Arc<AtomicUsize>);
-
-    impl Drop for ExitMark {
-        fn drop(&mut self) {
-            self.0.fetch_add(1, Ordering::SeqCst);
-        }
-    }
-
-    thread_local! {
-        static MARK: std::cell::RefCell<Option<ExitMark>> = const { std::cell::RefCell::new(None) };
-    }
 
     #[test]
     fn join_waits_for_the_thread_local_destructors_and_a_panic_stays_in_the_thread() {
@@ -147,7 +157,7 @@ mod tests {
         let name = Arc::new(std::sync::Mutex::new(String::new()));
         let (e, n) = (exited.clone(), name.clone());
         let t = spawn("fh-test-thread-with-a-long-name", move || {
-            MARK.with(|m| *m.borrow_mut() = Some(ExitMark(e)));
+            count_exit(e);
             if cfg!(target_os = "linux") {
                 *n.lock().unwrap() = std::fs::read_to_string("/proc/thread-self/comm").unwrap();
             }

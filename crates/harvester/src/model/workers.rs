@@ -155,24 +155,8 @@ impl Drop for Pool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::cell::RefCell;
     use std::sync::Arc;
     use std::sync::atomic::{AtomicUsize, Ordering};
-
-    /// Counts, on drop, into its counter: left in a thread-local of each worker, it
-    /// counts the workers that have really exited (thread-local destructors run as a
-    /// thread exits, before it can be joined).
-    struct ExitMark(Arc<AtomicUsize>);
-
-    impl Drop for ExitMark {
-        fn drop(&mut self) {
-            self.0.fetch_add(1, Ordering::SeqCst);
-        }
-    }
-
-    thread_local! {
-        static MARK: RefCell<Option<ExitMark>> = const { RefCell::new(None) };
-    }
 
     #[test]
     fn explicit_counts_are_kept_and_automatic_is_bounded() {
@@ -197,11 +181,8 @@ mod tests {
         assert_eq!(w.run(2, rayon::current_num_threads).unwrap(), 2);
         assert_eq!(w.run(3, rayon::current_num_threads).unwrap(), 3, "model::workers: not resized");
         let exited = Arc::new(AtomicUsize::new(0));
-        let marked = w
-            .run(3, || {
-                rayon::broadcast(|_| MARK.with(|m| *m.borrow_mut() = Some(ExitMark(exited.clone())))).len()
-            })
-            .unwrap();
+        let marked =
+            w.run(3, || rayon::broadcast(|_| fmi2_slave::threads::count_exit(exited.clone())).len()).unwrap();
         assert_eq!(marked, 3);
         assert_eq!(w.run(3, || 7).unwrap(), 7);
         assert_eq!(exited.load(Ordering::SeqCst), 0, "model::workers: threads exited while in use");
