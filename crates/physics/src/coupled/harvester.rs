@@ -19,7 +19,10 @@
 //!    solution in 2–3 evaluations per step at the paper's flutter onset (an
 //!    Aitken-relaxed fixed point, Küttler & Wall 2008, needed 5.5).
 //! 4. A step whose coupling or Newton iteration fails is retried as two half steps,
-//!    down to Δt/16, before the failure is reported.
+//!    down to Δt/16, before the failure is reported. A reported failure leaves the
+//!    harvester at t_n: a failed attempt commits nothing, and the halves are undone
+//!    together when one of them fails (the state at t_n, kept when the first attempt
+//!    failed, is put back).
 //! 5. Commit both: the beam state and the vortex wake (shed one row, convect).
 //!
 //! # References
@@ -470,8 +473,10 @@ impl Harvester {
     /// Advances by `dt` \[s\] with the inputs held.
     ///
     /// A step whose structural Newton iteration or aero–structure coupling fails is
-    /// retried as two half steps (down to Δt/16) before the failure is reported; the
-    /// harvester is left unchanged by a failed attempt.
+    /// retried as two half steps (down to Δt/16) before the failure is reported. A
+    /// failed step leaves the harvester exactly at t_n, whatever failed (also a second
+    /// half after its first half succeeded): retrying it, with any Δt, continues as if
+    /// the failed step had never been tried.
     ///
     /// With the Norton port the terminal voltage is held over the step from its start:
     /// the charge starts at C^S (V + V_p(e_n)), what the imposed voltage puts on the
@@ -520,14 +525,22 @@ impl Harvester {
         const MAX_HALVINGS: u32 = 4;
         match self.step_once(inputs, dt) {
             Err(HarvesterError::Coupling { .. } | HarvesterError::Structure(_)) if depth < MAX_HALVINGS => {
-                let a = self.step_halving(inputs, 0.5 * dt, depth + 1)?;
-                let b = self.step_halving(inputs, 0.5 * dt, depth + 1)?;
-                Ok(StepReport {
-                    sub_iterations: a.sub_iterations + b.sub_iterations,
-                    newton_iterations: a.newton_iterations + b.newton_iterations,
-                    jacobian_builds: a.jacobian_builds + b.jacobian_builds,
-                    halvings: 1 + a.halvings + b.halvings,
-                })
+                // The failed attempt left the harvester at t_n: keep that state, so that a
+                // second half that fails after a committed first half undoes both.
+                let start = self.state.clone();
+                let halves = self.step_halving(inputs, 0.5 * dt, depth + 1).and_then(|a| {
+                    let b = self.step_halving(inputs, 0.5 * dt, depth + 1)?;
+                    Ok(StepReport {
+                        sub_iterations: a.sub_iterations + b.sub_iterations,
+                        newton_iterations: a.newton_iterations + b.newton_iterations,
+                        jacobian_builds: a.jacobian_builds + b.jacobian_builds,
+                        halvings: 1 + a.halvings + b.halvings,
+                    })
+                });
+                if halves.is_err() {
+                    self.set_state(start)?;
+                }
+                halves
             }
             other => other,
         }
@@ -885,6 +898,68 @@ mod tests {
         let source = std::error::Error::source(&e).expect("coupled::harvester: HarvesterError has a source");
         assert_eq!(source.to_string(), step.to_string(), "coupled::harvester: source");
         assert_eq!(e.to_string(), format!("structural solver failed: {step}"), "coupled::harvester: message");
+    }
+
+    /// A load on the beam from t_n + 0.4 Δt on, of 1e6 N: it acts at the
+    /// generalised-α force time t_{n+1−α_f} of the whole step and of every part of
+    /// its second half, but not of its first half, so the step's retry in halves
+    /// commits the first half and then fails. `fluid`: the coarse preset's lattice at
+    /// 10 m/s after 20 steps (a wake to undo), else the beam in vacuum.
+    fn failing_second_half(fluid: bool) -> (Harvester, StepInputs, f64) {
+        let mut cfg = crate::presets::preset("coarse").unwrap();
+        cfg.excitation.force = 0.0;
+        cfg.initial.tip_deflection = 0.01;
+        cfg.solver.newton_max_iterations = 4;
+        if !fluid {
+            cfg.fluid.density = 0.0;
+        }
+        let mut h = Harvester::new(&cfg).unwrap();
+        let inputs = StepInputs { flow_speed: 10.0, circuit: h.resistive(1e6) };
+        let dt = cfg.solver.time_step;
+        for _ in 0..if fluid { 20 } else { 3 } {
+            h.step(&inputs, dt).unwrap();
+        }
+        let g = h.beam().distributed_load([0.0, 1e6]);
+        let t = h.time();
+        h.add_beam_load(g, Some((t + 0.4 * dt, f64::INFINITY))).unwrap();
+        (h, inputs, dt)
+    }
+
+    fn bits(h: &Harvester) -> String {
+        serde_json::to_string(h.state()).unwrap()
+    }
+
+    /// The promise of [`Harvester::step`]: a failed step leaves the harvester exactly
+    /// at t_n, also when the retry in halves committed its first half and its second
+    /// half failed, and a retry from there (here a quarter step, before the load)
+    /// continues bit-identically to a copy that never tried the failed step.
+    /// Reference: the state at t_n itself (a clone taken before the step).
+    #[test]
+    fn a_step_whose_second_half_fails_leaves_the_harvester_at_t_n() {
+        for fluid in [false, true] {
+            let (mut h, inputs, dt) = failing_second_half(fluid);
+            let mut first_half = h.clone();
+            first_half
+                .step(&inputs, 0.5 * dt)
+                .expect("coupled::harvester: the first half alone must succeed");
+            let untouched = h.clone();
+            let before = bits(&h);
+            let e = h.step(&inputs, dt).expect_err("coupled::harvester: the second half must fail");
+            assert!(matches!(e, HarvesterError::Structure(_)), "coupled::harvester: {e}");
+            assert_eq!(h.time(), untouched.time(), "coupled::harvester: the clock moved (fluid: {fluid})");
+            assert!(
+                bits(&h) == before,
+                "coupled::harvester: step_halving left a half step committed (fluid: {fluid})"
+            );
+            let mut retried = untouched;
+            h.step(&inputs, 0.25 * dt).expect("retry");
+            retried.step(&inputs, 0.25 * dt).expect("retry");
+            assert!(
+                bits(&h) == bits(&retried),
+                "coupled::harvester: the retry after the failed step differs from a harvester that never \
+                 tried it (fluid: {fluid}; suspect the lattice's caches after set_state)"
+            );
+        }
     }
 
     /// An invalid layer keeps its cause: the section's error is the source, and the
