@@ -486,7 +486,12 @@ pub unsafe fn get_real_output_derivatives<S: Slave>(c: fmi2Component) -> fmi2Sta
 }
 
 /// fmi2DoStep: lands exactly on `t + h`; fmi2Discard (state `StepFailed`) when the
-/// physics cannot go on.
+/// physics cannot go on. In `StepFailed` it is accepted unless the model asked to
+/// terminate ([`Slave::terminated`]): a model that stays at its last communication
+/// point after a discard lets the master retry from there (FMI 2.0.4, fmi2DoStep: "the
+/// master should retry the simulation with a shorter communication step size"),
+/// without the fmi2GetFMUstate/fmi2SetFMUstate round trip the standard needs for
+/// models that cannot.
 pub unsafe fn do_step<S: Slave>(
     c: fmi2Component,
     t: fmi2Real,
@@ -495,18 +500,33 @@ pub unsafe fn do_step<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<S>(c, Func::DoStep, |inst| match inst.model.do_step(t, h) {
-            Ok(()) => {
-                inst.last_step_status = FMI2_OK;
-                ok()
+        guard::<S>(c, Func::DoStep, |inst| {
+            if inst.state == State::StepFailed && inst.model.terminated() {
+                return Err(ModelError::Invalid(format!(
+                    "the model asked to terminate after the discarded step (t = {} s): restore a saved FMU \
+                     state or reset",
+                    inst.model.last_successful_time()
+                )));
             }
-            Err(e @ ModelError::Discard(_)) => {
-                inst.state = State::StepFailed;
-                inst.last_step_status = FMI2_DISCARD;
-                Err(e)
-            }
-            Err(e) => Err(e),
+            do_step_now(inst, t, h)
         })
+    }
+}
+
+/// The step of [`do_step`] once the call is allowed.
+fn do_step_now<S: Slave>(inst: &mut Instance<S>, t: f64, h: f64) -> Result<fmi2Status, ModelError> {
+    match inst.model.do_step(t, h) {
+        Ok(()) => {
+            inst.state = State::StepComplete;
+            inst.last_step_status = FMI2_OK;
+            ok()
+        }
+        Err(e @ ModelError::Discard(_)) => {
+            inst.state = State::StepFailed;
+            inst.last_step_status = FMI2_DISCARD;
+            Err(e)
+        }
+        Err(e) => Err(e),
     }
 }
 

@@ -122,7 +122,9 @@ pub const TABLE: &[(Func, &str, Mask)] = &[
     (Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", GETTABLE),
     (Func::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", INST | INIT | DONE),
     (Func::GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives", DONE | FAIL | CANC | TERM | ERR),
-    (Func::DoStep, "fmi2DoStep", DONE),
+    // In StepFailed only for a model that did not ask to terminate (checked by
+    // `functions::do_step`): one that stays at its communication point after a discard.
+    (Func::DoStep, "fmi2DoStep", DONE | FAIL),
     (Func::CancelStep, "fmi2CancelStep", PROG),
     (Func::GetStatus, "fmi2GetStatus", DONE | PROG | FAIL | CANC | TERM),
     (Func::GetRealStatus, "fmi2GetRealStatus", DONE | PROG | FAIL | CANC | TERM),

@@ -577,6 +577,14 @@ fn reset_restores_start_values() {
 struct Discards(f64);
 
 impl Physics for Discards {
+    type Checkpoint = Self;
+    fn checkpoint(&self) -> Self {
+        self.clone()
+    }
+    fn rollback(&mut self, c: Self) -> Result<(), ModelError> {
+        *self = c;
+        Ok(())
+    }
     fn new(_: &HarvesterConfig) -> Result<Self, ModelError> {
         Ok(Discards(0.0))
     }
@@ -599,8 +607,13 @@ impl Physics for Discards {
     }
 }
 
+/// After a discard the instance is at its last communication point (it used to report
+/// the failed sub-step's time, ask to terminate and refuse fmi2DoStep):
+/// fmi2LastSuccessfulTime is that point, fmi2Terminated is false, the outputs are
+/// readable, and fmi2DoStep from there with a smaller step is OK, as is the
+/// standard's fmi2SetFMUstate + fmi2DoStep route.
 #[test]
-fn discard_reports_last_successful_time_and_terminated() {
+fn discard_reports_the_communication_point_and_a_smaller_step_goes_on() {
     let h = Host::<Discards>::initialized();
     assert_eq!(h.step(0.0, 0.04), FMI2_OK);
     assert_eq!(h.step(0.04, 0.04), FMI2_DISCARD);
@@ -610,12 +623,13 @@ fn discard_reports_last_successful_time_and_terminated() {
         assert_eq!(imp::get_real_status::<Model<Discards>>(h.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t), FMI2_OK);
         assert_eq!(imp::get_boolean_status::<Model<Discards>>(h.c, FMI2_TERMINATED, &mut b), FMI2_OK);
     }
-    assert!((t - 0.05).abs() < 1e-9, "{t}");
-    assert_eq!(b, FMI2_TRUE);
+    assert_eq!(t, 0.04, "fmi2LastSuccessfulTime after a discard");
+    assert_eq!(b, FMI2_FALSE, "fmi2Terminated after a discard");
     assert_eq!(h.get_real("tip_displacement").0, FMI2_OK, "outputs readable after a discard");
-    assert_eq!(h.step(0.05, 0.01), FMI2_ERROR, "no doStep in StepFailed");
-    // Restoring an earlier state makes the instance usable again (FMU states belong
-    // to the instance that made them).
+    assert_eq!(h.step(0.04, 0.04), FMI2_DISCARD, "the same step again");
+    assert_eq!(h.step(0.04, 0.01), FMI2_OK, "a smaller step from the communication point");
+    assert_eq!(h.step(0.05, 0.01), FMI2_DISCARD);
+    // The standard's route: restore the state of the step's start, then step.
     let h = Host::<Discards>::initialized();
     let mut st = null_mut();
     unsafe { fmi2_get_state::<Discards>(h.c, &mut st) };
@@ -636,6 +650,14 @@ unsafe fn fmi2_get_state<P: Physics>(c: fmi2Component, st: &mut fmi2FMUstate) {
 struct Panics;
 
 impl Physics for Panics {
+    type Checkpoint = Self;
+    fn checkpoint(&self) -> Self {
+        self.clone()
+    }
+    fn rollback(&mut self, c: Self) -> Result<(), ModelError> {
+        *self = c;
+        Ok(())
+    }
     fn new(_: &HarvesterConfig) -> Result<Self, ModelError> {
         Ok(Panics)
     }

@@ -66,6 +66,18 @@ impl Physics for Harvester {
         }
     }
 
+    /// The dynamic state itself: a clone of it costs no serialisation, and
+    /// [`Harvester::set_state`] rebuilds what the lattice derives from it.
+    type Checkpoint = HarvesterState;
+
+    fn checkpoint(&self) -> HarvesterState {
+        self.state().clone()
+    }
+
+    fn rollback(&mut self, checkpoint: HarvesterState) -> Result<(), ModelError> {
+        self.set_state(checkpoint).map_err(|e| ModelError::Invalid(format!("rollback of a failed step: {e}")))
+    }
+
     fn save(&self) -> Vec<u8> {
         let mut out = STATE_TAG.to_vec();
         out.extend(postcard::to_allocvec(self.state()).expect("postcard serialises plain data"));

@@ -41,12 +41,11 @@ pub(crate) fn non_finite_state(t: f64) -> ModelError {
     ModelError::Discard(format!("the solution became non-finite at t = {t:.6} s; reduce solver.time_step"))
 }
 
-/// The message for outputs `bad` that became non-finite in the snapshot `s` of time `t`
-/// (the state of `t` is kept).
-pub(crate) fn non_finite_outputs(bad: &[&str], s: &Snapshot, t: f64) -> String {
+/// The message for outputs `bad` that became non-finite in the snapshot `s`.
+pub(crate) fn non_finite_outputs(bad: &[&str], s: &Snapshot) -> String {
     format!(
-        "the physics produced non-finite outputs ({}: {s:?}); the state of t = {t} s is kept: reduce \
-         solver.time_step, or change the inputs or parameters that drove it there",
+        "the physics produced non-finite outputs ({}: {s:?}): reduce solver.time_step, or change the inputs \
+         or parameters that drove it there",
         bad.join(", ")
     )
 }

@@ -13,6 +13,15 @@
 //! [`COMMUNICATION_POINT_TOLERANCE`] (relative, at least absolute 1e-9 s near 0);
 //! `h` must be at least [`MIN_STEP_FRACTION`] × Δt and advance the clock.
 //!
+//! A `do_step` that fails ([`ModelError::Discard`] from the physics or for
+//! non-finite outputs, or an error) leaves the whole model as it was at `t`: the
+//! physics is put back from a checkpoint taken at the step's start
+//! ([`Physics::checkpoint`]), and the statistics, the `source_current` output, the
+//! output snapshot and the clock are the step start's. So
+//! [`Model::last_successful_time`] is `t`, the model never asks to terminate, and a
+//! `do_step(t, h')` with a smaller `h'` continues exactly as if the failed step had
+//! never been tried.
+//!
 //! # Parameters and presets
 //! A model is one FMU variant ([`Variant`]: the preset whose values its model
 //! description holds as start values), chosen by the GUID at fmi2Instantiate. The
@@ -197,7 +206,9 @@ impl Outputs {
 ///   object continues exactly as the saved one would), and `restore` rejects bytes
 ///   it did not write with [`ModelError::Invalid`], never panics;
 /// - `step` returns [`ModelError::Discard`] when it cannot go on (solver failure,
-///   leaving its validity range), leaving `self` at the state of time `t`;
+///   leaving its validity range);
+/// - `rollback` of a `checkpoint` puts the dynamic state back exactly: continuing
+///   from it is bit-identical to continuing from where the checkpoint was taken;
 /// - `Clone + Send`: instances live on any thread; no global mutable state.
 pub trait Physics: Clone + Send + 'static {
     /// Builds mesh, lattice and the initial state at t = 0. `config.fluid.flow_speed`
@@ -210,6 +221,15 @@ pub trait Physics: Clone + Send + 'static {
     /// after every internal step (for the running statistics): keep it cheap, e.g.
     /// return quantities computed during `step`.
     fn snapshot(&self, inputs: &Inputs) -> Snapshot;
+    /// What [`Physics::rollback`] needs to put the dynamic state back: the state,
+    /// not the caches derived from it.
+    type Checkpoint: Send;
+    /// The dynamic state now. Taken at the start of every communication step (so
+    /// that a failed step can be undone): keep it cheap, e.g. a clone of the state
+    /// without serialising it.
+    fn checkpoint(&self) -> Self::Checkpoint;
+    /// Puts back a checkpoint taken from this object (of this configuration).
+    fn rollback(&mut self, checkpoint: Self::Checkpoint) -> Result<(), ModelError>;
     /// The whole dynamic state, bit-exact.
     fn save(&self) -> Vec<u8>;
     /// Restores a state written by [`Physics::save`] of an object built with the same
@@ -223,6 +243,16 @@ pub trait Physics: Clone + Send + 'static {
 /// At the default window (0.5 s) that spacing is 50 µs: every internal step of
 /// Δt ≥ 50 µs is kept.
 pub const MAX_WINDOW_SAMPLES: usize = 10_000;
+
+/// The model at the start of a communication step (`C`: the physics' checkpoint),
+/// put back when the step fails. The statistics are cloned whole: their monitors hold
+/// at most [`MAX_WINDOW_SAMPLES`] samples each, which every internal step already
+/// scans ([`Statistics::refresh`]).
+struct StepStart<C> {
+    physics: C,
+    stats: Statistics,
+    snapshot: Option<Snapshot>,
+}
 
 /// Running statistics over the internal sub-steps (part of the state).
 ///
@@ -356,7 +386,6 @@ pub struct Model<P: Physics = ActivePhysics> {
     stop_time: Option<f64>,
     time: f64,
     last_successful_time: f64,
-    terminated: bool,
     stats: Statistics,
     /// The `source_current` output: the Norton source current averaged over the last
     /// communication step \[A\] (part of the state).
@@ -397,7 +426,6 @@ impl<P: Physics> Model<P> {
             stop_time: None,
             time: 0.0,
             last_successful_time: 0.0,
-            terminated: false,
             stats,
             source_current: 0.0,
             physics: None,
@@ -428,14 +456,16 @@ impl<P: Physics> Model<P> {
         self.time
     }
 
-    /// The end of the last internal sub-step that succeeded \[s\].
+    /// The last communication point a `do_step` reached \[s\] (a failed step
+    /// leaves the model at its start: see the module docs).
     pub fn last_successful_time(&self) -> f64 {
         self.last_successful_time
     }
 
-    /// True once the physics asked to stop (after a discard).
+    /// Whether the model asks to stop: never, since a failed step leaves it at its
+    /// last communication point, from which a smaller step can go on.
     pub fn terminated(&self) -> bool {
-        self.terminated
+        false
     }
 
     /// The effective parameters.
@@ -759,17 +789,11 @@ impl<P: Physics> Model<P> {
 
     /// One communication step from `t` to `t + h` (see the module docs).
     ///
-    /// On [`ModelError::Discard`] the clock stays at the last successful sub-step
-    /// ([`Model::last_successful_time`]) and the model asks to terminate.
+    /// On any failure (a [`ModelError::Discard`] says where and why) the model is
+    /// left exactly as it was at `t`; retry with a smaller `h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         if self.phase != Phase::Simulation {
             return Err(ModelError::Invalid("do_step before initialization is complete".into()));
-        }
-        if self.terminated {
-            return Err(ModelError::Invalid(format!(
-                "the model asked to terminate at t = {} s; reset it or restore a saved state",
-                self.time
-            )));
         }
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::Invalid(format!(
@@ -806,65 +830,74 @@ impl<P: Physics> Model<P> {
         self.on_workers(|m| m.substeps(t, h, n as u64))?
     }
 
-    /// The `n` internal steps of `do_step(t, h)` (arguments checked).
+    /// The `n` internal steps of `do_step(t, h)` (arguments checked); on a failure
+    /// the model as it was at `t` ([`StepStart`]).
     fn substeps(&mut self, t: f64, h: f64, n: u64) -> Result<(), ModelError> {
+        let physics = self.physics.as_ref().expect("built at initialization");
+        let start = StepStart {
+            physics: physics.checkpoint(),
+            stats: self.stats.clone(),
+            snapshot: self.snapshot.take(),
+        };
+        match self.advance(t, h, n) {
+            Ok(charge) => {
+                self.source_current = charge / h;
+                self.time = t + h;
+                self.last_successful_time = t + h;
+                Ok(())
+            }
+            Err(e) => {
+                let physics = self.physics.as_mut().expect("built at initialization");
+                physics.rollback(start.physics)?;
+                self.stats = start.stats;
+                self.snapshot = start.snapshot;
+                Err(e)
+            }
+        }
+    }
+
+    /// Advances the physics and the statistics by the `n` internal steps of
+    /// `do_step(t, h)`; returns the source charge they delivered, Σ i_s Δt (the Norton
+    /// port's `source_current` is it over h). On an error the physics and the
+    /// statistics are part-way: [`Model::substeps`] puts them back.
+    fn advance(&mut self, t: f64, h: f64, n: u64) -> Result<f64, ModelError> {
         let t_end = t + h;
         let dt = h / n as f64;
         let inputs = self.inputs;
         let norton = self.params.config.circuit.external;
-        self.snapshot = None;
-        // The source charge delivered in this step: Σ (mean source current × Δt) over
-        // the internal steps (the Norton port's `source_current` is it over h).
         let mut charge = 0.0;
         let physics = self.physics.as_mut().expect("built at initialization");
         for k in 0..n {
             let tk = t + k as f64 * dt;
             let end = if k + 1 == n { t_end } else { t + (k + 1) as f64 * dt };
             let fail = |m: String| {
-                ModelError::Discard(format!("at t = {tk} s (step of {dt} s within doStep({t}, {h})): {m}"))
+                ModelError::Discard(format!(
+                    "at t = {tk} s (step of {dt} s within doStep({t}, {h})): {m}. The model is left at t = {t} s, \
+                     from where doStep can be retried (e.g. with a smaller communication step)"
+                ))
             };
-            let result = match physics.step(&inputs, tk, dt) {
-                Ok(()) => {
-                    // Every output must be a finite number, also those the model
-                    // derives (power, energy, statistics): never NaN or ±∞ to the
-                    // importer, and never a silently poisoned running statistic.
-                    // The instantaneous outputs are checked before they enter the
-                    // statistics (whose monitors are too large to copy per step), the
-                    // derived ones after; a Discard terminates the instance.
-                    let s = physics.snapshot(&inputs);
-                    let mut bad = Outputs::of(&s, &self.stats, s.source_current, norton).non_finite();
-                    if bad.is_empty() {
-                        self.stats.update(end, dt, &s, norton);
-                        bad = Outputs::of(&s, &self.stats, s.source_current, norton).non_finite();
-                    }
-                    if bad.is_empty() {
-                        charge += s.source_current * dt;
-                        self.snapshot = Some(s);
-                        Ok(())
-                    } else {
-                        Err(fail(crate::advice::non_finite_outputs(&bad, &s, tk)))
-                    }
-                }
-                Err(ModelError::Discard(m)) => Err(fail(m)),
-                Err(e) => Err(e),
-            };
-            if let Err(e) = result {
-                if k > 0 {
-                    self.source_current = charge / (tk - t);
-                }
-                self.snapshot = None;
-                self.time = tk;
-                self.last_successful_time = tk;
-                if matches!(e, ModelError::Discard(_)) {
-                    self.terminated = true;
-                }
-                return Err(e);
+            match physics.step(&inputs, tk, dt) {
+                Ok(()) => {}
+                Err(ModelError::Discard(m)) => return Err(fail(m)),
+                Err(e) => return Err(e),
             }
+            // Every output must be a finite number, also those the model derives
+            // (power, energy, statistics): never NaN or ±∞ to the importer. The
+            // instantaneous outputs are checked before they enter the statistics (the
+            // window monitors take finite samples only), the derived ones after.
+            let s = physics.snapshot(&inputs);
+            let mut bad = Outputs::of(&s, &self.stats, s.source_current, norton).non_finite();
+            if bad.is_empty() {
+                self.stats.update(end, dt, &s, norton);
+                bad = Outputs::of(&s, &self.stats, s.source_current, norton).non_finite();
+            }
+            if !bad.is_empty() {
+                return Err(fail(crate::advice::non_finite_outputs(&bad, &s)));
+            }
+            charge += s.source_current * dt;
+            self.snapshot = Some(s);
         }
-        self.source_current = charge / h;
-        self.time = t_end;
-        self.last_successful_time = t_end;
-        Ok(())
+        Ok(charge)
     }
 
     /// The whole state as a checked blob (see [`state`]).
@@ -891,7 +924,9 @@ impl<P: Physics> Model<P> {
             w.f64(i.flow_speed).f64(i.load_resistance).f64(i.terminal_voltage);
         }
         w.f64(self.start_time).bool(self.stop_time.is_some()).f64(self.stop_time.unwrap_or(0.0));
-        w.f64(self.time).f64(self.last_successful_time).bool(self.terminated);
+        // The flag after the times is "asked to terminate" (the layer of the format's
+        // blobs): always false, a failed step leaves the model where it can go on.
+        w.f64(self.time).f64(self.last_successful_time).bool(false);
         self.stats.write(&mut w);
         w.f64(self.source_current);
         match &self.physics {
@@ -953,7 +988,7 @@ impl<P: Physics> Model<P> {
         m.stop_time = has_stop.then_some(stop);
         m.time = r.f64()?;
         m.last_successful_time = r.f64()?;
-        m.terminated = r.bool()?;
+        r.bool()?; // "asked to terminate": never (see `save`)
         m.stats = Statistics::read(&mut r)?;
         m.source_current = r.f64()?;
         if r.bool()? {

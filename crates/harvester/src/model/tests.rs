@@ -162,6 +162,14 @@ fn reset_restores_start_values() {
 struct Fails(f64);
 
 impl Physics for Fails {
+    type Checkpoint = Self;
+    fn checkpoint(&self) -> Self {
+        self.clone()
+    }
+    fn rollback(&mut self, c: Self) -> Result<(), ModelError> {
+        *self = c;
+        Ok(())
+    }
     fn new(_: &HarvesterConfig) -> Result<Self, ModelError> {
         Ok(Fails(0.0))
     }
@@ -184,21 +192,36 @@ impl Physics for Fails {
     }
 }
 
+/// A discarded step leaves the whole model at its communication point (it used to
+/// stop at the failed sub-step and ask to terminate): the clock, the physics, the
+/// statistics and the outputs are those of t, the model does not ask to terminate,
+/// and a smaller step from there ends in the same saved state as a model that never
+/// tried the failed step. Reference: that second model.
 #[test]
-fn discard_stops_at_the_last_successful_time() {
-    let mut m = Model::<Fails>::new();
-    m.enter_initialization().unwrap();
-    m.exit_initialization().unwrap();
-    m.do_step(0.0, 0.04).unwrap();
+fn a_discard_leaves_the_model_at_its_communication_point() {
+    let initialized = || {
+        let mut m = Model::<Fails>::new();
+        m.enter_initialization().unwrap();
+        m.exit_initialization().unwrap();
+        m.do_step(0.0, 0.04).unwrap();
+        m
+    };
+    let mut m = initialized();
+    let before = (m.save(), m.outputs().unwrap());
     let e = m.do_step(0.04, 0.04).unwrap_err();
     assert!(matches!(e, ModelError::Discard(ref s) if s.contains("did not converge")), "{e}");
-    assert!(m.terminated());
-    assert!((m.last_successful_time() - 0.05).abs() < 1e-9, "{}", m.last_successful_time());
-    assert!(m.do_step(m.time(), 0.01).is_err());
+    assert!(e.to_string().contains("left at t = 0.04 s"), "model: the message says where the model is: {e}");
+    assert!(!m.terminated(), "model: a discard asks to terminate");
+    assert_eq!((m.time(), m.last_successful_time()), (0.04, 0.04), "model: the clock moved");
+    assert_eq!((m.save(), m.outputs().unwrap()), before, "model: the discarded step changed the state");
+    m.do_step(0.04, 0.01).unwrap();
+    let mut never = initialized();
+    never.do_step(0.04, 0.01).unwrap();
+    assert_eq!(m.save(), never.save(), "model: the retry differs from a model that never met the discard");
 }
 
 /// The [`Physics`] contract, for any implementation: determinism, bit-exact
-/// save/restore, rejection of foreign bytes, finite outputs.
+/// save/restore and checkpoint/rollback, rejection of foreign bytes, finite outputs.
 pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
     let inputs = Inputs::from_config(config);
     let dt = config.solver.time_step;
@@ -220,10 +243,13 @@ pub(crate) fn physics_contract<P: Physics>(config: &HarvesterConfig) {
     let mut b = P::new(config).expect("new");
     assert_eq!(advance(&mut a, 0, 50), advance(&mut b, 0, 50), "not deterministic");
     let saved = a.save();
+    let checkpoint = a.checkpoint();
     let expected = advance(&mut a, 50, 50);
     let mut c = P::new(config).expect("new");
     c.restore(&saved).expect("restore");
     assert_eq!(advance(&mut c, 50, 50), expected, "restore is not bit-exact");
+    a.rollback(checkpoint).expect("rollback");
+    assert_eq!(advance(&mut a, 50, 50), expected, "rollback is not bit-exact");
     let mut d = P::new(config).expect("new");
     assert!(d.restore(b"definitely not a state").is_err(), "foreign bytes accepted");
     assert!(d.restore(&saved[..saved.len() / 2]).is_err(), "truncated state accepted");
@@ -251,6 +277,14 @@ impl Imposed {
 }
 
 impl Physics for Imposed {
+    type Checkpoint = Self;
+    fn checkpoint(&self) -> Self {
+        self.clone()
+    }
+    fn rollback(&mut self, c: Self) -> Result<(), ModelError> {
+        *self = c;
+        Ok(())
+    }
     fn new(_: &HarvesterConfig) -> Result<Self, ModelError> {
         Ok(Imposed(0.0))
     }
