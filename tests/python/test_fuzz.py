@@ -69,7 +69,7 @@ class Fuzz:
     def __init__(self, slave, log, model, vr):
         self.s, self.log, self.model, self.vr = slave, log, model, vr
         self.vars = {v.valueReference: v for v in model.modelVariables}
-        self.state, self.phase, self.terminated, self.time, self.stop = INST, "conf", False, 0.0, None
+        self.state, self.phase, self.time, self.stop = INST, "conf", 0.0, None
         self.saved = {}  # slot -> (fmi2FMUstate, snapshot)
         self.blobs = {}  # slot -> (bytes, snapshot)
         self.seen = 0
@@ -77,11 +77,11 @@ class Fuzz:
         self.slowest = (0.0, "")
 
     def snapshot(self):
-        return (self.phase, self.terminated, self.time, self.stop)
+        return (self.phase, self.time, self.stop)
 
     def restore(self, snap):
-        self.phase, self.terminated, self.time, self.stop = snap
-        self.state = {"conf": INST, "init": INIT}.get(self.phase, FAIL if self.terminated else DONE)
+        self.phase, self.time, self.stop = snap
+        self.state = {"conf": INST, "init": INIT}.get(self.phase, DONE)
 
     def call(self, fname, fn, expect, what):
         """Calls `fn` (which returns the status or raises FMICallException) and checks it."""
@@ -131,7 +131,7 @@ class Fuzz:
     def reset(self, reinit):
         s = self.s
         if self.call("fmi2Reset", lambda: s.fmi2Reset(s.component), {OK}, "reset") == OK:
-            self.state, self.phase, self.terminated, self.time, self.stop = INST, "conf", False, 0.0, None
+            self.state, self.phase, self.time, self.stop = INST, "conf", 0.0, None
             s.setString([self.vr("preset")], ["coarse"])
             self.seen = len(self.log)
             if reinit:
@@ -201,8 +201,9 @@ class Fuzz:
             if st == OK:
                 self.time = t + h
             elif st == DISCARD:
-                self.state, self.terminated = FAIL, True
-                self.time = s.getRealStatus(2)
+                # The FMU stays at its communication point, in stepComplete, and does not
+                # ask to terminate (it used to stop at the failed sub-step, in stepFailed).
+                assert s.getRealStatus(2) == self.time, (s.getRealStatus(2), self.time)
                 self.seen = len(self.log)
         elif kind == "getState":
             slot = rng.randrange(2)
@@ -276,7 +277,7 @@ class Fuzz:
                 out = c_int()
                 if self.call("fmi2GetBooleanStatus", lambda: s.fmi2GetBooleanStatus(s.component, k, byref(out)),
                              {OK} if k == 3 else {DISCARD}, f"getBooleanStatus({k})") == OK:
-                    assert bool(out.value) == self.terminated
+                    assert not out.value, "fmi2Terminated: a discard leaves the FMU where it goes on"
         elif kind == "preset":
             name = rng.choice(["coarse", "coarse", "no_such_preset", "%s%n%x"])
             ok = name == "coarse" and self.phase != "sim"

@@ -485,13 +485,15 @@ pub unsafe fn get_real_output_derivatives<S: Slave>(c: fmi2Component) -> fmi2Sta
     unsafe { guard::<S>(c, Func::GetRealOutputDerivatives, |_| unsupported("output derivatives")) }
 }
 
-/// fmi2DoStep: lands exactly on `t + h`; fmi2Discard (state `StepFailed`) when the
-/// physics cannot go on. In `StepFailed` it is accepted unless the model asked to
-/// terminate ([`Slave::terminated`]): a model that stays at its last communication
-/// point after a discard lets the master retry from there (FMI 2.0.4, fmi2DoStep: "the
-/// master should retry the simulation with a shorter communication step size"),
-/// without the fmi2GetFMUstate/fmi2SetFMUstate round trip the standard needs for
-/// models that cannot.
+/// fmi2DoStep: lands exactly on `t + h`; fmi2Discard when the physics cannot go on.
+///
+/// After a discard the instance is in `StepFailed` only if the model asked to
+/// terminate ([`Slave::terminated`]). A model that stays at its last communication
+/// point leaves it in `StepComplete`: every call valid there (setting inputs,
+/// fmi2DoStep with a smaller step, as FMI 2.0.4's fmi2DoStep advises: "the master
+/// should retry the simulation with a shorter communication step size") is valid
+/// for it, and `StepFailed` allows a subset of those calls (getters, states,
+/// terminate, reset), so a master written for `StepFailed` works unchanged.
 pub unsafe fn do_step<S: Slave>(
     c: fmi2Component,
     t: fmi2Real,
@@ -500,33 +502,20 @@ pub unsafe fn do_step<S: Slave>(
 ) -> fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        guard::<S>(c, Func::DoStep, |inst| {
-            if inst.state == State::StepFailed && inst.model.terminated() {
-                return Err(ModelError::Invalid(format!(
-                    "the model asked to terminate after the discarded step (t = {} s): restore a saved FMU \
-                     state or reset",
-                    inst.model.last_successful_time()
-                )));
+        guard::<S>(c, Func::DoStep, |inst| match inst.model.do_step(t, h) {
+            Ok(()) => {
+                inst.last_step_status = FMI2_OK;
+                ok()
             }
-            do_step_now(inst, t, h)
+            Err(e @ ModelError::Discard(_)) => {
+                if inst.model.terminated() {
+                    inst.state = State::StepFailed;
+                }
+                inst.last_step_status = FMI2_DISCARD;
+                Err(e)
+            }
+            Err(e) => Err(e),
         })
-    }
-}
-
-/// The step of [`do_step`] once the call is allowed.
-fn do_step_now<S: Slave>(inst: &mut Instance<S>, t: f64, h: f64) -> Result<fmi2Status, ModelError> {
-    match inst.model.do_step(t, h) {
-        Ok(()) => {
-            inst.state = State::StepComplete;
-            inst.last_step_status = FMI2_OK;
-            ok()
-        }
-        Err(e @ ModelError::Discard(_)) => {
-            inst.state = State::StepFailed;
-            inst.last_step_status = FMI2_DISCARD;
-            Err(e)
-        }
-        Err(e) => Err(e),
     }
 }
 

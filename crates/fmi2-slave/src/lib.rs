@@ -35,8 +35,8 @@ pub enum ModelError {
     /// Invalid input, parameter, call or state blob (FMI: fmi2Error). The message
     /// names the value and the rule it breaks.
     Invalid(String),
-    /// The physics cannot go on from here (FMI: fmi2Discard; the model then asks to
-    /// terminate). The message says why.
+    /// The physics cannot go on from here (FMI: fmi2Discard; [`Slave::terminated`] says
+    /// whether the model can go on with another step). The message says why.
     Discard(String),
 }
 
@@ -96,7 +96,9 @@ pub trait Slave: Send + 'static {
     fn time(&self) -> f64;
     /// The last communication point a step reached successfully \[s\].
     fn last_successful_time(&self) -> f64;
-    /// Whether the model asked to stop (after a discard).
+    /// Whether the model asked to stop (after a discard). A model that a discard
+    /// leaves at its last communication point returns false: the instance then stays
+    /// in `StepComplete` ([`functions::do_step`]).
     fn terminated(&self) -> bool;
     /// fmi2SetupExperiment.
     fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), ModelError>;

@@ -13,7 +13,8 @@ pub enum State {
     StepComplete,
     /// Asynchronous step running (never entered: steps are synchronous).
     StepInProgress,
-    /// fmi2DoStep returned fmi2Discard.
+    /// fmi2DoStep returned fmi2Discard and the model asked to terminate (a model that
+    /// stays at its communication point stays in `StepComplete`: `functions::do_step`).
     StepFailed,
     /// fmi2CancelStep was called (never entered).
     StepCanceled,
@@ -122,9 +123,7 @@ pub const TABLE: &[(Func, &str, Mask)] = &[
     (Func::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", GETTABLE),
     (Func::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", INST | INIT | DONE),
     (Func::GetRealOutputDerivatives, "fmi2GetRealOutputDerivatives", DONE | FAIL | CANC | TERM | ERR),
-    // In StepFailed only for a model that did not ask to terminate (checked by
-    // `functions::do_step`): one that stays at its communication point after a discard.
-    (Func::DoStep, "fmi2DoStep", DONE | FAIL),
+    (Func::DoStep, "fmi2DoStep", DONE),
     (Func::CancelStep, "fmi2CancelStep", PROG),
     (Func::GetStatus, "fmi2GetStatus", DONE | PROG | FAIL | CANC | TERM),
     (Func::GetRealStatus, "fmi2GetRealStatus", DONE | PROG | FAIL | CANC | TERM),

@@ -369,7 +369,6 @@ enum Phase {
 #[derive(Clone, Copy, Debug)]
 struct Saved {
     phase: Phase,
-    terminated: bool,
     time: f64,
     stop: Option<f64>,
 }
@@ -377,7 +376,6 @@ struct Saved {
 struct Oracle {
     state: State,
     phase: Phase,
-    terminated: bool,
     time: f64,
     stop: Option<f64>,
     /// Saved-state slots: the handle and what it restores.
@@ -393,7 +391,6 @@ impl Oracle {
         Self {
             state: State::Instantiated,
             phase: Phase::Configuration,
-            terminated: false,
             time: 0.0,
             stop: None,
             slots: [(FmuState::null(), None), (FmuState::null(), None), (FmuState::null(), None)],
@@ -402,17 +399,15 @@ impl Oracle {
         }
     }
     fn snapshot(&self) -> Saved {
-        Saved { phase: self.phase, terminated: self.terminated, time: self.time, stop: self.stop }
+        Saved { phase: self.phase, time: self.time, stop: self.stop }
     }
     fn restore(&mut self, s: Saved) {
         self.phase = s.phase;
-        self.terminated = s.terminated;
         self.time = s.time;
         self.stop = s.stop;
         self.state = match s.phase {
             Phase::Configuration => State::Instantiated,
             Phase::Initialization => State::InitializationMode,
-            Phase::Simulation if s.terminated => State::StepFailed,
             Phase::Simulation => State::StepComplete,
         };
     }
@@ -785,13 +780,12 @@ fn step(r: &mut Run<'_, '_>, op: &Op) -> Result<(), TestCaseError> {
             if s == FMI2_OK {
                 r.o.time = tc + h;
             } else if s == FMI2_DISCARD {
-                r.o.state = State::StepFailed;
-                r.o.terminated = true;
+                // The FMU stays at its communication point, in StepComplete (it used to
+                // stop at the failed sub-step, in StepFailed, asking to terminate).
                 let mut last = f64::NAN;
                 let q = r.slave.get_real_status(FMI2_LAST_SUCCESSFUL_TIME, Some(&mut last));
                 prop_assert_eq!(q, FMI2_OK);
-                prop_assert!(last.is_finite() && last >= r.o.time && last <= tc + h, "{last}");
-                r.o.time = last;
+                prop_assert_eq!(last.to_bits(), r.o.time.to_bits(), "fmi2LastSuccessfulTime after a discard");
                 r.log_seen = r.slave.log().len();
             }
         }
@@ -956,7 +950,11 @@ fn step(r: &mut Run<'_, '_>, op: &Op) -> Result<(), TestCaseError> {
                     let mut v = -1;
                     let s = r.slave.get_boolean_status(*kind, (!*null).then_some(&mut v));
                     if s == FMI2_OK {
-                        prop_assert_eq!(v != 0, r.o.terminated, "fmi2Terminated");
+                        prop_assert_eq!(
+                            v,
+                            FMI2_FALSE,
+                            "fmi2Terminated: a discard leaves the FMU where it goes on"
+                        );
                     }
                     (Func::GetBooleanStatus, s, FMI2_TERMINATED)
                 }

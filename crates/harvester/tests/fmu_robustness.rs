@@ -64,7 +64,8 @@ enum Set {
 enum End {
     /// Ran to the end, all outputs finite.
     Completed,
-    /// fmi2Discard at a time, with the message.
+    /// fmi2Discard of the step from a communication point (where the FMU stays; the
+    /// message says at which internal step it failed), with the message.
     Discarded(f64, String),
     /// fmi2Error (from a setter, initialization or a step), with the message.
     Rejected(String),
@@ -114,6 +115,7 @@ fn simulate(fmu: &Fmu, label: &str, sets: &[Set], duration: f64, h: f64) -> End 
             FMI2_DISCARD => {
                 let mut last = f64::NAN;
                 assert_eq!(s.get_real_status(FMI2_LAST_SUCCESSFUL_TIME, Some(&mut last)), FMI2_OK);
+                assert_eq!(last, t, "{label}: the discarded doStep({t}, {h}) left the FMU elsewhere (model)");
                 assert_eq!(s.get_real_raw(Some(&vrs), Some(&mut out), vrs.len()), FMI2_OK);
                 assert!(out.iter().all(|x| x.is_finite()), "{label}: outputs after the discard {out:?}");
                 return End::Discarded(last, last_error(&s));
