@@ -108,14 +108,20 @@ fn simulate(fmu: &Fmu, label: &str, sets: &[Set], duration: f64, h: f64) -> End 
     let vrs = output_vrs();
     let mut out = vec![0.0; vrs.len()];
     let steps = (scaled(duration) / h).round().max(1.0) as usize;
+    // The FMU's clock: the last step's t + h (k h within the tolerance of the
+    // communication point, not always to the bit).
+    let mut reached = 0.0;
     for k in 0..steps {
         let t = k as f64 * h;
         match s.do_step_raw(t, h, true) {
-            FMI2_OK => {}
+            FMI2_OK => reached = t + h,
             FMI2_DISCARD => {
                 let mut last = f64::NAN;
                 assert_eq!(s.get_real_status(FMI2_LAST_SUCCESSFUL_TIME, Some(&mut last)), FMI2_OK);
-                assert_eq!(last, t, "{label}: the discarded doStep({t}, {h}) left the FMU elsewhere (model)");
+                assert_eq!(
+                    last, reached,
+                    "{label}: the discarded doStep({t}, {h}) left the FMU elsewhere than where it was (model)"
+                );
                 assert_eq!(s.get_real_raw(Some(&vrs), Some(&mut out), vrs.len()), FMI2_OK);
                 assert!(out.iter().all(|x| x.is_finite()), "{label}: outputs after the discard {out:?}");
                 return End::Discarded(last, last_error(&s));

@@ -160,9 +160,12 @@ const VALIDITY: &str = r#"<h2>Validity limits</h2>
 <li>Flow speed 0&ndash;100 m/s (incompressible, attached-flow potential aerodynamics: the
 UVLM does not model stall or separation); the paper's measurements cover roughly 5&ndash;25 m/s.</li>
 <li>Tip displacement below the beam length; beyond it, or when the coupled solver fails,
-<code>fmi2DoStep</code> returns <code>fmi2Discard</code> with a message,
-<code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives the time reached and
-<code>fmi2GetBooleanStatus(fmi2Terminated)</code> is true: restore a saved FMU state or reset.</li>
+<code>fmi2DoStep</code> returns <code>fmi2Discard</code> with a message saying where and why
+it failed and what to change. The FMU is then left exactly at the step's start t (state,
+statistics, outputs, clock): <code>fmi2GetRealStatus(fmi2LastSuccessfulTime)</code> gives t,
+<code>fmi2GetBooleanStatus(fmi2Terminated)</code> is false, the instance stays in stepComplete,
+and <code>fmi2DoStep(t, h')</code> with a smaller h' (or after new inputs) continues exactly as if
+the discarded step had never been tried; restoring a state saved at t does the same.</li>
 <li>Bending in the x&ndash;z plane only (no torsion); the mid-span symmetry plane is exact under that assumption.</li>
 <li>Inputs are held constant over a communication step (no input interpolation). Choose the
 communication step well below the oscillation period (e.g. 1 ms for the ~27 Hz flutter).</li>
