@@ -485,8 +485,15 @@ pub unsafe fn get_real_output_derivatives<S: Slave>(c: fmi2Component) -> fmi2Sta
     unsafe { guard::<S>(c, Func::GetRealOutputDerivatives, |_| unsupported("output derivatives")) }
 }
 
-/// fmi2DoStep: lands exactly on `t + h`; fmi2Discard (state `StepFailed`) when the
-/// physics cannot go on.
+/// fmi2DoStep: lands exactly on `t + h`; fmi2Discard when the physics cannot go on.
+///
+/// After a discard the instance is in `StepFailed` only if the model asked to
+/// terminate ([`Slave::terminated`]). A model that stays at its last communication
+/// point leaves it in `StepComplete`: every call valid there (setting inputs,
+/// fmi2DoStep with a smaller step, as FMI 2.0.4's fmi2DoStep advises: "the master
+/// should retry the simulation with a shorter communication step size") is valid
+/// for it, and `StepFailed` allows a subset of those calls (getters, states,
+/// terminate, reset), so a master written for `StepFailed` works unchanged.
 pub unsafe fn do_step<S: Slave>(
     c: fmi2Component,
     t: fmi2Real,
@@ -501,7 +508,9 @@ pub unsafe fn do_step<S: Slave>(
                 ok()
             }
             Err(e @ ModelError::Discard(_)) => {
-                inst.state = State::StepFailed;
+                if inst.model.terminated() {
+                    inst.state = State::StepFailed;
+                }
                 inst.last_step_status = FMI2_DISCARD;
                 Err(e)
             }

@@ -13,7 +13,8 @@ pub enum State {
     StepComplete,
     /// Asynchronous step running (never entered: steps are synchronous).
     StepInProgress,
-    /// fmi2DoStep returned fmi2Discard.
+    /// fmi2DoStep returned fmi2Discard and the model asked to terminate (a model that
+    /// stays at its communication point stays in `StepComplete`: `functions::do_step`).
     StepFailed,
     /// fmi2CancelStep was called (never entered).
     StepCanceled,
