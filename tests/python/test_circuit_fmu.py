@@ -8,7 +8,6 @@ Suspect on failure: flutter_circuit::model (set_real, save/restore) or the entry
 guard in fmi2_slave::instance.
 """
 
-import ctypes
 import math
 import os
 import pathlib
@@ -16,15 +15,9 @@ import pathlib
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
-from fmpy.logging import addLoggerProxy
 from fmpy.validation import validate_fmu
+
+from fmi_slaves import logging_slave
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CIRCUIT = os.environ.get("FLUTTER_CIRCUIT_FMU", str(ROOT / "target" / "fmu" / "FlutterCircuit.fmu"))
@@ -40,21 +33,7 @@ def fmu():
 
 def make_slave(fmu):
     md, unzipped, _ = fmu
-    log = []
-
-    def logger(env, instance, status, category, message):
-        log.append((status, category.decode(), message.decode()))
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: None)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
-    addLoggerProxy(ctypes.byref(callbacks))
-    slave = FMU2Slave(guid=md.guid, unzipDirectory=unzipped, modelIdentifier=md.coSimulation.modelIdentifier,
-                      instanceName="circuit")
-    slave.instantiate(callbacks=callbacks)
-    slave._keep = (callbacks, logger)
-    return slave, log
+    return logging_slave(unzipped, md, "circuit")
 
 
 def expect_error(call, log, needle):

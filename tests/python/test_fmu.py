@@ -5,7 +5,6 @@ These checks rely only on what any physics behind the FMU must satisfy (finite,
 deterministic, responsive outputs), not on particular numbers of the physics.
 """
 
-import ctypes
 import math
 import subprocess
 import sys
@@ -15,16 +14,10 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-    fmi2LastSuccessfulTime,
-    fmi2Terminated,
-)
+from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated
 from fmpy.validation import validate_fmu
+
+from fmi_slaves import logging_slave
 
 RECORDED = ["tip_displacement", "tip_velocity", "voltage", "current", "power", "harvested_energy"]
 OUTPUTS = RECORDED + ["rms_voltage", "mean_power", "frequency", "lift", "piezo_strain_max", "rms_tip_displacement"]
@@ -170,22 +163,7 @@ def test_flow_speed_ramp_through_the_onset_and_a_load_step_give_the_expected_phy
 
 def make_slave(unzipped, model, name="fmpy", logging_on=False):
     """An FMU2Slave with a logger that records (status, category, message)."""
-    log = []
-
-    def logger(env, instance, status, category, message):
-        log.append((status, category.decode(), message.decode()))
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: None)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
-    from fmpy.logging import addLoggerProxy
-    addLoggerProxy(ctypes.byref(callbacks))  # formats the message natively (the FMU escapes % as %%)
-    slave = FMU2Slave(guid=model.guid, unzipDirectory=unzipped,
-                      modelIdentifier=model.coSimulation.modelIdentifier, instanceName=name)
-    slave.instantiate(callbacks=callbacks, loggingOn=logging_on)
-    slave._keep = (callbacks, logger)
-    return slave, log
+    return logging_slave(unzipped, model, name, logging_on=logging_on)
 
 
 def initialize(slave, vr, flow_speed):

@@ -14,7 +14,6 @@ The load/unload and fork scenarios run in fresh interpreters: the threads and ma
 of the pytest process itself (other tests, Dask) are none of their business.
 """
 
-import ctypes
 import json
 import os
 import subprocess
@@ -23,13 +22,8 @@ import textwrap
 
 import pytest
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
+
+from fmi_slaves import logging_slave
 
 CYCLES = 50
 # the first cycles settle the interpreter's own allocations (imports, numpy, fmpy's caches)
@@ -164,26 +158,9 @@ def test_a_forked_child_continues_and_simulates_without_deadlock(fmu_path, threa
 
 
 def slave_with_logger(unzipped, model, formats):
-    """An FMU2Slave whose Python logger sees the message as the FMU passed it when
-    `formats` is false (ctypes cannot read C varargs: what an importer that ignores
-    them prints), or as fmpy's native logger proxy formats it (vsnprintf) when true."""
-    log = []
-
-    def logger(env, instance, status, category, message):
-        log.append(message.decode())
-
-    callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(logger)
-    callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(lambda n, s: None)
-    callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
-    if formats:
-        from fmpy.logging import addLoggerProxy
-        addLoggerProxy(ctypes.byref(callbacks))
-    slave = FMU2Slave(guid=model.guid, unzipDirectory=unzipped, modelIdentifier=model.coSimulation.modelIdentifier,
-                      instanceName="log")
-    slave.instantiate(callbacks=callbacks)
-    slave._keep = (callbacks, logger)
-    return slave, log
+    """An FMU2Slave whose log shows the message as the FMU passed it when `formats` is
+    false, or as fmpy's native logger proxy formats it when true (`logging_slave`)."""
+    return logging_slave(unzipped, model, "log", formats=formats)
 
 
 @pytest.mark.parametrize("formats", [True, False], ids=["fmpy-proxy-formats", "format-printed-as-is"])
@@ -192,7 +169,7 @@ def test_log_messages_with_percent_signs_reach_every_importer_intact(unzipped, m
     with pytest.raises(FMICallException):
         slave.setString([vr("preset")], ["100%s"])
     slave.freeInstance()
-    shown = log[-1]
+    shown = log[-1][2]
     print(f"\nshown ({'formatted' if formats else 'format as is'}): {shown}")
     # formatted: the message itself; printed as the format: '%' doubled, the FMI practice
     expected = "unknown preset `100%s`" if formats else "unknown preset `100%%s`"
