@@ -236,6 +236,157 @@ pub struct CircuitConfig {
     /// voltage; the model then returns the patch's source current
     /// ([`crate::piezo::circuit`]). The paper's harvester: false (the load R).
     pub external: bool,
+    /// The internal circuit when not `external`: the load R (the paper's), or the
+    /// full-bridge rectifier charging a storage capacitor of `rectifier`, solved
+    /// monolithically with the beam ([`crate::coupled::system`]).
+    pub kind: CircuitKind,
+    /// The rectifier, storage and storage load of `kind = rectifier` (the circuit
+    /// FMU's parameters and start values, [`crate::piezo::rectifier`]).
+    pub rectifier: RectifierConfig,
+}
+
+/// The internal circuit across the patch (when not `circuit.external`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CircuitKind {
+    /// The load `circuit.load_resistance` ∥ r (paper Eq. 13).
+    #[default]
+    Resistive,
+    /// The full-bridge rectifier, storage capacitor and load of `circuit.rectifier`.
+    Rectifier,
+}
+
+/// A full-bridge rectifier of four identical diodes charging a storage capacitor with
+/// a load across it ([`crate::piezo::rectifier`]); the start values are the circuit
+/// FMU's.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RectifierConfig {
+    /// The storage capacitor.
+    pub storage: StorageConfig,
+    /// The bridge diodes.
+    pub diode: DiodeConfig,
+    /// The load on the storage.
+    pub load: StorageLoadConfig,
+}
+
+impl Default for RectifierConfig {
+    fn default() -> Self {
+        Self { storage: StorageConfig::default(), diode: DiodeConfig::default(), load: StorageLoadConfig::default() }
+    }
+}
+
+impl RectifierConfig {
+    /// The bridge diode, `V_T = k T / q`.
+    pub fn diode(&self) -> crate::piezo::rectifier::Diode {
+        use crate::piezo::rectifier::{BOLTZMANN, Diode, ELEMENTARY_CHARGE};
+        let d = &self.diode;
+        Diode {
+            saturation_current: d.saturation_current,
+            emission_coefficient: d.emission_coefficient,
+            parallel_resistance: d.parallel_resistance,
+            thermal_voltage: BOLTZMANN * d.temperature / ELEMENTARY_CHARGE,
+        }
+    }
+
+    /// The storage load.
+    pub fn load(&self) -> crate::piezo::rectifier::Load {
+        use crate::piezo::rectifier::Load;
+        let l = &self.load;
+        match l.kind {
+            StorageLoadKind::Resistive => Load::Resistive { resistance: l.resistance },
+            StorageLoadKind::Threshold => {
+                Load::Threshold { on_resistance: l.on_resistance, v_on: l.v_on, v_off: l.v_off }
+            }
+        }
+    }
+
+    /// The rectifier on a patch of capacitance `c_s` \[F\] and leakage `r` \[Ω\].
+    pub fn rectifier(&self, c_s: f64, r: f64) -> crate::piezo::rectifier::Rectifier {
+        crate::piezo::rectifier::Rectifier {
+            patch_capacitance: c_s,
+            internal_resistance: r,
+            storage_capacitance: self.storage.capacitance,
+            diode: self.diode(),
+            load: self.load(),
+        }
+    }
+}
+
+/// The storage capacitor of the rectifier.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StorageConfig {
+    /// Storage capacitance C_st \[F\]. Start: 10 µF.
+    pub capacitance: f64,
+    /// Storage voltage V_st at t = 0 \[V\]. Start: 0 V.
+    pub initial_voltage: f64,
+}
+
+impl Default for StorageConfig {
+    fn default() -> Self {
+        Self { capacitance: 10e-6, initial_voltage: 0.0 }
+    }
+}
+
+/// The bridge diode (SPICE parameters, [`crate::piezo::rectifier::Diode`]); start
+/// values: Nexperia's RB520S30 model at 27 °C.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DiodeConfig {
+    /// Saturation current I_S \[A\] (SPICE IS).
+    pub saturation_current: f64,
+    /// Emission coefficient n \[-\] (SPICE N).
+    pub emission_coefficient: f64,
+    /// Resistance across the junction R_p \[Ω\] (1e300: none).
+    pub parallel_resistance: f64,
+    /// Junction temperature T \[K\]: V_T = k T / q.
+    pub temperature: f64,
+}
+
+impl Default for DiodeConfig {
+    fn default() -> Self {
+        let d = crate::piezo::rectifier::Diode::RB520S30;
+        Self {
+            saturation_current: d.saturation_current,
+            emission_coefficient: d.emission_coefficient,
+            parallel_resistance: d.parallel_resistance,
+            temperature: 300.15,
+        }
+    }
+}
+
+/// What loads the storage.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StorageLoadKind {
+    /// `resistance` across the storage.
+    #[default]
+    Resistive,
+    /// `on_resistance`, connected above `v_on` and disconnected below `v_off`.
+    Threshold,
+}
+
+/// The load on the storage capacitor ([`crate::piezo::rectifier::Load`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StorageLoadConfig {
+    /// Resistive or threshold-switched.
+    pub kind: StorageLoadKind,
+    /// R_L of the resistive load \[Ω\] (1e300: none). Start: 10 MΩ.
+    pub resistance: f64,
+    /// R_on of the threshold load while connected \[Ω\]. Start: 100 kΩ.
+    pub on_resistance: f64,
+    /// Turn-on storage voltage V_on \[V\]. Start: 3.3 V.
+    pub v_on: f64,
+    /// Turn-off storage voltage V_off \[V\] (< V_on). Start: 2.5 V.
+    pub v_off: f64,
+}
+
+impl Default for StorageLoadConfig {
+    fn default() -> Self {
+        Self { kind: StorageLoadKind::Resistive, resistance: 1e7, on_resistance: 1e5, v_on: 3.3, v_off: 2.5 }
+    }
 }
 
 impl Default for CircuitConfig {
@@ -247,7 +398,13 @@ impl Default for CircuitConfig {
 impl CircuitConfig {
     /// Table 2.
     pub fn paper_default() -> Self {
-        Self { load_resistance: 1.0e6, internal_resistance: 4.0e8, external: false }
+        Self {
+            load_resistance: 1.0e6,
+            internal_resistance: 4.0e8,
+            external: false,
+            kind: CircuitKind::Resistive,
+            rectifier: RectifierConfig::default(),
+        }
     }
 }
 

@@ -103,6 +103,14 @@ pub trait SecondOrderSystem {
 
     /// Absolute residual floor [force units]: the round-off level of `f_int`.
     fn force_floor(&self) -> f64;
+
+    /// The fraction α ∈ (0, 1] of the Newton update `dq` of the intermediate state
+    /// `q` (where the forces are evaluated) to take: a system with exponential
+    /// forces (diodes) limits the update so that Newton stays where they are
+    /// representable. The default takes the whole update.
+    fn update_fraction(&self, _q: &[f64], _dq: &[f64]) -> f64 {
+        1.0
+    }
 }
 
 /// A load g(t, q, v) added to a system, with an optional Jacobian (an aerodynamic
@@ -162,6 +170,10 @@ impl<S: SecondOrderSystem + ?Sized, L: ExternalLoad + ?Sized> SecondOrderSystem 
 
     fn force_floor(&self) -> f64 {
         self.system.force_floor()
+    }
+
+    fn update_fraction(&self, q: &[f64], dq: &[f64]) -> f64 {
+        self.system.update_fraction(q, dq)
     }
 }
 
@@ -295,6 +307,8 @@ pub struct Workspace<M> {
     qf: Vec<f64>,
     vf: Vec<f64>,
     am: Vec<f64>,
+    /// The Newton update of the intermediate coordinates q_{n+1−α_f}.
+    dqf: Vec<f64>,
 }
 
 impl<M: SystemMatrix> Workspace<M> {
@@ -310,6 +324,7 @@ impl<M: SystemMatrix> Workspace<M> {
             qf: vec![0.0; n],
             vf: vec![0.0; n],
             am: vec![0.0; n],
+            dqf: vec![0.0; n],
         }
     }
 
@@ -500,10 +515,15 @@ impl GeneralizedAlpha {
             }
             previous = res;
             rebuild = false;
-            // ∂r/∂a_{n+1} = βh²(c_m M + c_c C + c_k K): Δq = −S⁻¹r, Δa = Δq/(βh²).
+            // ∂r/∂a_{n+1} = βh²(c_m M + c_c C + c_k K): Δq = −S⁻¹r, Δa = Δq/(βh²),
+            // limited by the system (Δq_{n+1−α_f} = (1 − α_f)Δq).
             ws.matrix.solve_in_place(&mut ws.r);
             for i in 0..n {
-                a[i] -= ws.r[i] / bh2;
+                ws.dqf[i] = -(1.0 - self.alpha_f) * ws.r[i];
+            }
+            let fraction = system.update_fraction(&ws.qf, &ws.dqf);
+            for i in 0..n {
+                a[i] -= fraction * ws.r[i] / bh2;
             }
         }
         Err(StepError::NotConverged { residual: last.0, scale: last.1 })

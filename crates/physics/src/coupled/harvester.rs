@@ -39,7 +39,7 @@ use crate::beam::linalg::{BorderedBandMatrix, SingularMatrix, SystemMatrix};
 use crate::beam::model::BeamModel;
 use crate::beam::section::SectionError;
 use crate::beam::static_solver::{self, StaticError, StaticSettings};
-use crate::config::HarvesterConfig;
+use crate::config::{CircuitKind, HarvesterConfig, StorageLoadKind};
 use crate::piezo::circuit::{Circuit, CircuitOutputs};
 use crate::piezo::patch::Patch;
 
@@ -185,6 +185,13 @@ pub struct Snapshot {
     pub source_current: f64,
     /// Terminal voltage, power and currents of the circuit.
     pub circuit: CircuitOutputs,
+    /// Storage voltage V_st of the rectifier \[V\] (0 for the other circuits).
+    pub storage_voltage: f64,
+    /// Energy in the rectifier's storage, C_st V_st²/2 \[J\] (0 for the other circuits).
+    pub stored_energy: f64,
+    /// Energy the rectifier's bridge delivered to the storage node since the start,
+    /// ∫ V_st i_dc dt \[J\] ([`HarvesterState::rectified_energy`]).
+    pub rectified_energy: f64,
     /// Total aerodynamic force in z \[N\] (lift, on the full span).
     pub lift: f64,
     /// Largest absolute axial strain in the PVDF \[-\].
@@ -213,6 +220,12 @@ pub struct HarvesterState {
     pub jacobian: Option<InterfaceJacobian>,
     /// The last step converged slowly: rebuild the Jacobian at the next step.
     pub jacobian_stale: bool,
+    /// The rectifier's storage load is connected (decided at the end of each step
+    /// from the new V_st, held over the next; always true for a resistive load).
+    pub load_on: bool,
+    /// The energy the rectifier's bridge delivered to the storage node (storage and
+    /// load) since the start, ∫ V_st i_dc dt \[J\], trapezoidal over the steps.
+    pub rectified_energy: f64,
 }
 
 /// The finite-difference Jacobian J_R = ∂F̃/∂F − I of the coupling's interface
@@ -274,10 +287,14 @@ impl Harvester {
             .map_err(HarvesterError::InitialDeflection)?
             .q;
         let n = beam.dim();
+        let circuit = configured_circuit(config, patch.as_ref())?;
         let mut q = q0;
         if let Some(p) = &patch {
             let vp = p.voltage(&beam, &q);
             q.push(vp / VOLT); // ξ = Q/(C^S·1 V) with Q = C^S V_p
+        }
+        if let Circuit::Rectifier { .. } = circuit {
+            q.push(config.circuit.rectifier.storage.initial_voltage / VOLT); // η = V_st/(1 V)
         }
         let dim = q.len();
         let structure = State { t: 0.0, q, v: vec![0.0; dim], a: vec![0.0; dim] };
@@ -294,11 +311,13 @@ impl Harvester {
             source_current: 0.0,
             jacobian: None,
             jacobian_stale: false,
+            load_on: if let Circuit::Rectifier { load_on, .. } = circuit { load_on } else { true },
+            rectified_energy: 0.0,
         };
         let ws = Workspace::new(&HarvesterSystem {
             beam: &beam,
             patch: patch.as_ref(),
-            circuit: Circuit::Resistive { load: 1.0, leakage: 1.0 },
+            circuit,
             aero: &state.aero_force,
             force_scale,
             time_scale: s.time_step,
@@ -415,6 +434,15 @@ impl Harvester {
         Circuit::Resistive { load, leakage: self.config.circuit.internal_resistance }
     }
 
+    /// The rectifier of the configuration (`circuit.kind = rectifier`), with the
+    /// load switch of the current state; `None` for the other circuits.
+    pub fn rectifier(&self) -> Option<Circuit> {
+        match configured_circuit(&self.config, self.patch.as_ref()) {
+            Ok(Circuit::Rectifier { bridge, .. }) => Some(Circuit::Rectifier { bridge, load_on: self.state.load_on }),
+            _ => None,
+        }
+    }
+
     /// The monolithic beam + charge system with the circuit `circuit` and the
     /// current aerodynamic load (what a step integrates, for analysis and tests).
     pub fn system(&self, circuit: Circuit) -> HarvesterSystem<'_> {
@@ -432,7 +460,8 @@ impl Harvester {
     /// state (the charge's "acceleration" is an integrator variable: 0).
     fn consistent_acceleration(&self) -> Result<Vec<f64>, HarvesterError> {
         let s = &self.state.structure;
-        let sys = self.system(self.resistive(self.config.circuit.load_resistance));
+        let circuit = self.rectifier().unwrap_or(self.resistive(self.config.circuit.load_resistance));
+        let sys = self.system(circuit);
         let dim = sys.dim();
         let n = self.beam.dim();
         let (mut fi, mut fe) = (vec![0.0; dim], vec![0.0; dim]);
@@ -477,11 +506,20 @@ impl Harvester {
     /// the charge starts at C^S (V + V_p(e_n)), what the imposed voltage puts on the
     /// capacitance (without this the generalised-α blend would mix the previous
     /// step's voltage into this step's electric force).
+    ///
+    /// With the rectifier the load switch is the state's (`HarvesterState::load_on`),
+    /// whatever `inputs` says; after the step it is decided from the new V_st and the
+    /// bridge's delivered energy is accumulated.
     pub fn step(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
         let n = self.beam.dim();
+        let inputs = &StepInputs { circuit: self.with_load_switch(inputs.circuit), ..*inputs };
         let unheld = self.hold_terminal_voltage(inputs.circuit);
         let v_p = self.induced_voltage();
+        let rectified_before = self.storage_powers(inputs.circuit).rectified;
         let result = self.step_halving(inputs, dt, 0);
+        if result.is_ok() {
+            self.after_rectifier_step(inputs.circuit, rectified_before, dt);
+        }
         match (&result, unheld) {
             (Ok(_), Some(_)) => {
                 let c_s = self.patch.as_ref().map_or(0.0, |p| p.capacitance);
@@ -491,6 +529,44 @@ impl Harvester {
             (_, None) => {}
         }
         result
+    }
+
+    /// The rectifier circuit with the state's load switch (other circuits unchanged).
+    fn with_load_switch(&self, circuit: Circuit) -> Circuit {
+        match circuit {
+            Circuit::Rectifier { bridge, .. } => Circuit::Rectifier { bridge, load_on: self.state.load_on },
+            other => other,
+        }
+    }
+
+    /// The rectifier's storage-side powers at the current state (zero otherwise).
+    fn storage_powers(&self, circuit: Circuit) -> crate::piezo::circuit::StoragePowers {
+        let (v, v_st) = self.terminal_and_storage_voltage(circuit);
+        circuit.storage_powers(v, v_st)
+    }
+
+    /// The terminal voltage Q/C^S − V_p and the storage voltage of the current state
+    /// (0 without a patch; V_st = 0 without the rectifier).
+    fn terminal_and_storage_voltage(&self, circuit: Circuit) -> (f64, f64) {
+        let n = self.beam.dim();
+        let q = &self.state.structure.q;
+        let v = if self.patch.is_some() { q[n] * VOLT - self.induced_voltage() } else { 0.0 };
+        let v_st = match circuit {
+            Circuit::Rectifier { .. } if q.len() == n + 2 => q[n + 1] * VOLT,
+            _ => 0.0,
+        };
+        (v, v_st)
+    }
+
+    /// After a successful step with the rectifier: the bridge's delivered energy
+    /// (trapezoidal, from `rectified_before` \[W\] at the step's start) and the load
+    /// switch from the new V_st.
+    fn after_rectifier_step(&mut self, circuit: Circuit, rectified_before: f64, dt: f64) {
+        let Circuit::Rectifier { bridge, .. } = circuit else { return };
+        let after = self.storage_powers(circuit).rectified;
+        self.state.rectified_energy += 0.5 * (rectified_before + after) * dt;
+        let (_, v_st) = self.terminal_and_storage_voltage(circuit);
+        self.state.load_on = bridge.load.switch(self.state.load_on, v_st);
     }
 
     /// V_p(e) \[V\] of the current state (0 without a patch).
@@ -802,10 +878,16 @@ impl Harvester {
             ),
             None => (0.0, 0.0, 1.0, 0.0),
         };
+        let circuit = self.with_load_switch(circuit);
+        let (_, v_st) = self.terminal_and_storage_voltage(circuit);
         let circuit_out = if self.patch.is_some() {
-            circuit.outputs(charge, vp, c_s, self.state.source_current)
+            circuit.outputs(charge, vp, c_s, self.state.source_current, v_st)
         } else {
             CircuitOutputs::default()
+        };
+        let c_st = match circuit {
+            Circuit::Rectifier { bridge, .. } => bridge.storage_capacitance,
+            _ => 0.0,
         };
         Snapshot {
             time: s.t,
@@ -815,15 +897,21 @@ impl Harvester {
             induced_voltage: vp,
             source_current: self.state.source_current,
             circuit: circuit_out,
+            storage_voltage: v_st,
+            stored_energy: 0.5 * c_st * v_st * v_st,
+            rectified_energy: self.state.rectified_energy,
             lift: self.state.lift,
             piezo_strain_max: strain,
         }
     }
 
     /// The charge row alone with the beam held in its current shape ([`HeldBeam`]);
-    /// `None` without a patch.
+    /// `None` without a patch or with the rectifier (two electric unknowns).
     pub fn held_beam(&self, circuit: Circuit) -> Option<HeldBeam<'_>> {
         self.patch.as_ref()?;
+        if let Circuit::Rectifier { .. } = circuit {
+            return None;
+        }
         Some(HeldBeam { system: self.system(circuit), e: &self.state.structure.q[..self.beam.dim()] })
     }
 
@@ -842,6 +930,32 @@ impl Harvester {
         let n = self.beam.dim();
         self.beam.kinetic_energy(&s.v[..n]) + self.beam.strain_energy(&s.q[..n])
     }
+}
+
+/// The internal circuit the configuration selects when it is not the Norton port:
+/// the rectifier of `circuit.rectifier` (`circuit.kind = rectifier`; its load starts
+/// connected if V_st(0) is above `load.v_on`, or for a resistive load), or the load R ∥ r.
+fn configured_circuit(config: &HarvesterConfig, patch: Option<&Patch>) -> Result<Circuit, HarvesterError> {
+    let c = &config.circuit;
+    let resistive = Circuit::Resistive { load: c.load_resistance, leakage: c.internal_resistance };
+    if c.kind != CircuitKind::Rectifier {
+        return Ok(resistive);
+    }
+    let bad = |s: &str| Err(HarvesterError::Config(s.to_owned()));
+    if c.external {
+        return bad("`circuit.kind` = rectifier and `circuit.external` = true: choose one");
+    }
+    let Some(patch) = patch else { return bad("`circuit.kind` = rectifier needs a patch (`patch.length` > 0)") };
+    let r = &c.rectifier;
+    if !(r.storage.capacitance > 0.0 && r.storage.capacitance.is_finite()) {
+        return bad("`storage.capacitance` must be positive");
+    }
+    if r.load.kind == StorageLoadKind::Threshold && !(r.load.v_off < r.load.v_on) {
+        return bad("`load.v_off` must be below `load.v_on`");
+    }
+    let bridge = r.rectifier(patch.capacitance, c.internal_resistance);
+    let load_on = bridge.load.switch(false, r.storage.initial_voltage);
+    Ok(Circuit::Rectifier { bridge, load_on })
 }
 
 /// The input checks of a step: Δt > 0 and U ≥ 0, both finite.

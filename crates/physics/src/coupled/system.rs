@@ -24,6 +24,7 @@ use crate::beam::dynamics::{SecondOrderSystem, TangentCoefficients};
 use crate::beam::linalg::{BorderedBandMatrix, DenseMatrix, MatrixAdd};
 use crate::beam::model::BeamModel;
 use crate::piezo::circuit::{Circuit, parallel_conductance};
+use crate::piezo::rectifier::junction_limit;
 use crate::piezo::patch::Patch;
 
 /// Volt scale of the charge unknown: ξ = Q / (C^S · 1 V).
@@ -61,20 +62,18 @@ impl SecondOrderSystem for HarvesterSystem<'_> {
     type Matrix = BorderedBandMatrix;
 
     fn dim(&self) -> usize {
-        self.beam.dim() + usize::from(self.patch.is_some())
+        self.beam.dim() + self.electric_dim()
     }
 
     fn new_matrix(&self) -> BorderedBandMatrix {
         let w = self.beam.bandwidth();
-        BorderedBandMatrix::zeros(self.beam.dim(), w, w, usize::from(self.patch.is_some()))
+        BorderedBandMatrix::zeros(self.beam.dim(), w, w, self.electric_dim())
     }
 
     fn mass_times(&self, a: &[f64], out: &mut [f64]) {
         let n = self.beam.dim();
         self.beam.mass_times(&a[..n], &mut out[..n]);
-        if self.patch.is_some() {
-            out[n] = 0.0;
-        }
+        out[n..].fill(0.0);
     }
 
     fn forces(
@@ -114,14 +113,20 @@ impl SecondOrderSystem for HarvesterSystem<'_> {
                     &mut grad,
                     Some((-c.stiffness * charge, m.band_mut())),
                 );
-                let (dg_dxi, dg_dxidot, dg_dvp) = self.charge_row_derivatives(patch);
+                let rows = self.electric_rows(patch, &q[n..], &v[n..], vp);
                 for (i, g) in grad.iter().enumerate() {
                     // Beam rows: ∂(−Q ∂V_p/∂e)/∂ξ = −Q_s ∂V_p/∂e.
                     m.add(i, n, -c.stiffness * qs * g);
-                    // Charge row: ∂g/∂V_p · ∂V_p/∂e.
-                    m.add(n, i, c.stiffness * dg_dvp * g);
+                    // Electric rows: ∂g/∂V_p · ∂V_p/∂e.
+                    for r in 0..rows.dim {
+                        m.add(n + r, i, c.stiffness * rows.d_vp[r] * g);
+                    }
                 }
-                m.add(n, n, c.stiffness * dg_dxi + c.damping * dg_dxidot);
+                for r in 0..rows.dim {
+                    for k in 0..rows.dim {
+                        m.add(n + r, n + k, c.stiffness * rows.d_x[r][k] + c.damping * rows.d_xdot[r][k]);
+                    }
+                }
             }
             None => {
                 self.beam.forces(t, &q[..n], &v[..n], fi, fe, None);
@@ -134,16 +139,87 @@ impl SecondOrderSystem for HarvesterSystem<'_> {
         for (f, a) in fe.iter_mut().zip(self.aero) {
             *f += a;
         }
-        fq[0] = self.charge_row(patch, xi, v[n], vp);
-        fqe[0] = 0.0;
+        let rows = self.electric_rows(patch, &q[n..], &v[n..], vp);
+        fq.copy_from_slice(&rows.g[..rows.dim]);
+        fqe.fill(0.0);
     }
 
     fn force_floor(&self) -> f64 {
         self.beam.force_floor()
     }
+
+    /// The rectifier's junction limiting ([`crate::piezo::rectifier`]): the fraction
+    /// of the Newton update that raises no forward-biased junction voltage by more
+    /// than `MAX_JUNCTION_RISE` n V_T (1 for the other circuits).
+    fn update_fraction(&self, q: &[f64], dq: &[f64]) -> f64 {
+        let (Some(patch), Circuit::Rectifier { bridge, .. }) = (self.patch, self.circuit) else {
+            return 1.0;
+        };
+        let n = self.beam.dim();
+        let trial: Vec<f64> = q[..n].iter().zip(&dq[..n]).map(|(a, b)| a + b).collect();
+        let v = q[n] * VOLT - patch.voltage(self.beam, &q[..n]);
+        let dv = (q[n] + dq[n]) * VOLT - patch.voltage(self.beam, &trial) - v;
+        junction_limit(v, q[n + 1] * VOLT, [dv, dq[n + 1] * VOLT], bridge.diode.phi())
+    }
+}
+
+/// The electric rows of the system at the electric unknowns `x` (ξ, and η = V_st/(1 V)
+/// with the rectifier), their rates `x_dot` and the induced voltage V_p: residuals
+/// and partial derivatives (`dim` rows of at most 2).
+struct ElectricRows {
+    dim: usize,
+    g: [f64; 2],
+    /// ∂g_r/∂x_k.
+    d_x: [[f64; 2]; 2],
+    /// ∂g_r/∂ẋ_k.
+    d_xdot: [[f64; 2]; 2],
+    /// ∂g_r/∂V_p.
+    d_vp: [f64; 2],
 }
 
 impl HarvesterSystem<'_> {
+    /// Number of electric unknowns: ξ with a patch, and η with the rectifier.
+    pub fn electric_dim(&self) -> usize {
+        match (self.patch, self.circuit) {
+            (None, _) => 0,
+            (Some(_), Circuit::Rectifier { .. }) => 2,
+            (Some(_), _) => 1,
+        }
+    }
+
+    /// The electric rows at ξ, η (`x`), their rates and V_p.
+    fn electric_rows(&self, patch: &Patch, x: &[f64], x_dot: &[f64], vp: f64) -> ElectricRows {
+        let (fs, tau) = (self.force_scale, self.time_scale);
+        if self.electric_dim() == 2 {
+            let qs = self.charge_scale();
+            let (v_st, v_st_dot) = (x[1] * VOLT, x_dot[1] * VOLT);
+            let c = self.circuit.residual(qs * x[0], qs * x_dot[0], vp, patch.capacitance, v_st);
+            let s = self
+                .circuit
+                .storage_residual(qs * x[0], vp, patch.capacitance, v_st, v_st_dot)
+                .expect("coupled::system: two electric rows are the rectifier's");
+            let Circuit::Rectifier { bridge, .. } = self.circuit else { unreachable!() };
+            // Both rows in volts per second times F_s τ: the charge row divided by Q_s,
+            // the storage row by C_st · 1 V.
+            let (kq, ks) = (fs * tau / qs, fs * tau / (bridge.storage_capacitance * VOLT));
+            return ElectricRows {
+                dim: 2,
+                g: [kq * c.g, ks * s.g],
+                d_x: [[kq * c.dg_dq * qs, kq * c.dg_dvst * VOLT], [ks * s.dg_dq * qs, ks * s.dg_dvst * VOLT]],
+                d_xdot: [[kq * c.dg_dqdot * qs, 0.0], [0.0, ks * s.dg_dvstdot * VOLT]],
+                d_vp: [kq * c.dg_dvp, ks * s.dg_dvp],
+            };
+        }
+        let (dg_dxi, dg_dxidot, dg_dvp) = self.charge_row_derivatives(patch);
+        ElectricRows {
+            dim: 1,
+            g: [self.charge_row(patch, x[0], x_dot[0], vp), 0.0],
+            d_x: [[dg_dxi, 0.0], [0.0, 0.0]],
+            d_xdot: [[dg_dxidot, 0.0], [0.0, 0.0]],
+            d_vp: [dg_dvp, 0.0],
+        }
+    }
+
     /// The charge row's residual at ξ, ξ̇ and V_p.
     fn charge_row(&self, patch: &Patch, xi: f64, xi_dot: f64, vp: f64) -> f64 {
         let (fs, tau) = (self.force_scale, self.time_scale);
@@ -153,6 +229,9 @@ impl HarvesterSystem<'_> {
                 fs * tau * (xi_dot + g / patch.capacitance * (xi * VOLT - vp) / VOLT)
             }
             Circuit::Norton { terminal_voltage } => fs * (xi - (vp + terminal_voltage) / VOLT),
+            Circuit::Rectifier { .. } => {
+                unreachable!("coupled::system: the rectifier's rows are electric_rows'")
+            }
         }
     }
 
@@ -166,6 +245,9 @@ impl HarvesterSystem<'_> {
                 (k, fs * tau, -k / VOLT)
             }
             Circuit::Norton { .. } => (fs, 0.0, -fs / VOLT),
+            Circuit::Rectifier { .. } => {
+                unreachable!("coupled::system: the rectifier's rows are electric_rows'")
+            }
         }
     }
 }
@@ -237,9 +319,12 @@ mod tests {
     use crate::beam::linalg::SystemMatrix;
     use crate::beam::static_solver::{self, StaticSettings};
     use crate::config::HarvesterConfig;
+    use crate::piezo::rectifier::Rectifier;
 
     /// The whole Newton matrix c_m M + c_c C + c_k K of the coupled system against
-    /// finite differences of its residual, for both circuits.
+    /// finite differences of its residual, for the three circuits (the rectifier with
+    /// D1/D4 forward biased by 0.25 V, where the diode conductance dominates its
+    /// rows, and with the storage load switched off).
     #[test]
     fn newton_matrix_matches_finite_differences() {
         let cfg = HarvesterConfig::paper_default();
@@ -251,9 +336,18 @@ mod tests {
             .unwrap()
             .q;
         let aero = vec![0.0; n];
-        for circuit in
-            [Circuit::Resistive { load: 1e6, leakage: 4e8 }, Circuit::Norton { terminal_voltage: 0.7 }]
-        {
+        let vp = patch.voltage(&beam, &qb);
+        let bridge = cfg.circuit.rectifier.rectifier(patch.capacitance, cfg.circuit.internal_resistance);
+        let threshold = crate::piezo::rectifier::Load::Threshold { on_resistance: 1e5, v_on: 3.3, v_off: 2.5 };
+        for (circuit, electric) in [
+            (Circuit::Resistive { load: 1e6, leakage: 4e8 }, vec![3.0]),
+            (Circuit::Norton { terminal_voltage: 0.7 }, vec![3.0]),
+            (Circuit::Rectifier { bridge, load_on: true }, vec![vp + 0.9, 0.4]),
+            (
+                Circuit::Rectifier { bridge: Rectifier { load: threshold, ..bridge }, load_on: false },
+                vec![vp - 0.2, 0.6],
+            ),
+        ] {
             let sys = HarvesterSystem {
                 beam: &beam,
                 patch: Some(&patch),
@@ -263,24 +357,30 @@ mod tests {
                 time_scale: 1e-4,
             };
             let mut q = qb.clone();
-            q.push(3.0);
-            let v: Vec<f64> = (0..=n).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
+            q.extend(&electric);
+            let dim = q.len();
+            assert_eq!(dim, sys.dim(), "coupled::system: electric unknowns of {circuit:?}");
+            let v: Vec<f64> = (0..dim).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
             let c = TangentCoefficients { mass: 0.0, damping: 0.0, stiffness: 1.0 };
             let cd = TangentCoefficients { mass: 0.0, damping: 1.0, stiffness: 0.0 };
             let residual = |q: &[f64], v: &[f64]| {
-                let (mut fi, mut fe) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                let (mut fi, mut fe) = (vec![0.0; dim], vec![0.0; dim]);
                 sys.forces(0.0, q, v, &mut fi, &mut fe, None);
                 fi.iter().zip(&fe).map(|(a, b)| a - b).collect::<Vec<f64>>()
             };
             for (coef, wrt_v) in [(c, false), (cd, true)] {
                 let mut m = sys.new_matrix();
                 m.set_zero();
-                let (mut fi, mut fe) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+                let (mut fi, mut fe) = (vec![0.0; dim], vec![0.0; dim]);
                 sys.forces(0.0, &q, &v, &mut fi, &mut fe, Some((coef, &mut m)));
-                let dense = dense_of(&mut m, n + 1);
+                let dense = dense_of(&mut m, dim);
                 let scale = dense.iter().flatten().fold(0.0f64, |a, b| a.max(b.abs()));
-                for j in 0..=n {
-                    let d = if j == n { 1e-4 } else { 1e-7 };
+                for j in 0..dim {
+                    // The electric unknowns in volts: 1e-6 V ≪ n V_T of the diodes.
+                    // The beam's: 1e-7, or 1e-8 with the diodes, whose exponential
+                    // the larger step resolves only to (ΔV/n V_T)² ~ 1e-5.
+                    let beam_step = if matches!(circuit, Circuit::Rectifier { .. }) { 1e-8 } else { 1e-7 };
+                    let d = if j >= n { 1e-6 } else { beam_step };
                     let (mut p, mut mm) = if wrt_v { (v.clone(), v.clone()) } else { (q.clone(), q.clone()) };
                     p[j] += d;
                     mm[j] -= d;
@@ -289,10 +389,17 @@ mod tests {
                     } else {
                         (residual(&p, &v), residual(&mm, &v))
                     };
-                    for i in 0..=n {
+                    for i in 0..dim {
                         let fd = (rp[i] - rm[i]) / (2.0 * d);
+                        // The electric rows against their own largest entry: their
+                        // scale (F_s τ g/C) is not the beam's.
+                        let row_scale = if i >= n {
+                            dense[i].iter().fold(0.0f64, |a, b| a.max(b.abs()))
+                        } else {
+                            scale
+                        };
                         assert!(
-                            (fd - dense[i][j]).abs() <= 1e-6 * scale,
+                            (fd - dense[i][j]).abs() <= 1e-6 * row_scale,
                             "coupled::system: d r[{i}]/d {}[{j}] = {fd} vs {} ({circuit:?})",
                             if wrt_v { "v" } else { "q" },
                             dense[i][j]

@@ -60,6 +60,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::rectifier::{Rectifier, junction_voltages};
+
 /// What is connected to the patch electrodes.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Circuit {
@@ -78,6 +80,16 @@ pub enum Circuit {
         /// Imposed terminal voltage V \[V\].
         terminal_voltage: f64,
     },
+    /// The full-bridge rectifier charging a storage capacitor, with the leakage `r`
+    /// (`bridge.internal_resistance`) across the patch: the storage voltage is a
+    /// further unknown of the monolithic system ([`crate::coupled::system`]).
+    Rectifier {
+        /// The bridge, storage and load; its `patch_capacitance` is the patch's C^S.
+        bridge: Rectifier,
+        /// Whether the storage load is connected over the step (the threshold load's
+        /// switch, decided at the end of each step; always true for a resistive load).
+        load_on: bool,
+    },
 }
 
 /// One circuit equation `g(Q, Q̇, V_p) = 0` and its partial derivatives, the form in
@@ -92,6 +104,25 @@ pub struct CircuitResidual {
     pub dg_dqdot: f64,
     /// ∂g/∂V_p (multiply by ∂V_p/∂e for the coupling column).
     pub dg_dvp: f64,
+    /// ∂g/∂V_st (the rectifier's storage voltage; 0 for the other circuits).
+    pub dg_dvst: f64,
+}
+
+/// The rectifier's storage equation `g = C_st dV_st/dt − i_dc(V, V_st) + G_L V_st`
+/// \[A\] (KCL at the storage node, [`crate::piezo::rectifier`]) with
+/// `V = Q/C^S − V_p`, and its partial derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StorageResidual {
+    /// g \[A\].
+    pub g: f64,
+    /// ∂g/∂Q.
+    pub dg_dq: f64,
+    /// ∂g/∂V_p.
+    pub dg_dvp: f64,
+    /// ∂g/∂V_st.
+    pub dg_dvst: f64,
+    /// ∂g/∂(dV_st/dt).
+    pub dg_dvstdot: f64,
 }
 
 /// Conductance `1/R + 1/r` \[S\] of two resistors in parallel; an infinite or zero
@@ -112,7 +143,11 @@ impl Circuit {
     /// mechanically induced voltage `v_p`, with the patch capacitance `c_s` \[F\].
     ///
     /// Resistive: `g = Q̇ + G (Q/C^S − V_p)`. Norton: `g = Q/C^S − V_p − V`.
-    pub fn residual(&self, q: f64, q_dot: f64, v_p: f64, c_s: f64) -> CircuitResidual {
+    /// Rectifier (at the storage voltage `v_st`): `g = Q̇ + V/r + i_b(V, V_st)`,
+    /// `V = Q/C^S − V_p`, with `i_b` the current into the bridge
+    /// ([`Rectifier::bridge`]); V_st is the system's further unknown, whose row is
+    /// [`crate::coupled::system`]'s.
+    pub fn residual(&self, q: f64, q_dot: f64, v_p: f64, c_s: f64, v_st: f64) -> CircuitResidual {
         match *self {
             Circuit::Resistive { load, leakage } => {
                 let g_tot = parallel_conductance(load, leakage);
@@ -121,6 +156,7 @@ impl Circuit {
                     dg_dq: g_tot / c_s,
                     dg_dqdot: 1.0,
                     dg_dvp: -g_tot,
+                    dg_dvst: 0.0,
                 }
             }
             Circuit::Norton { terminal_voltage } => CircuitResidual {
@@ -128,8 +164,40 @@ impl Circuit {
                 dg_dq: 1.0 / c_s,
                 dg_dqdot: 0.0,
                 dg_dvp: -1.0,
+                dg_dvst: 0.0,
             },
+            Circuit::Rectifier { bridge, .. } => {
+                let v = q / c_s - v_p;
+                let (i_b, _, g1, g2) = bridge.bridge(v, v_st);
+                let g_v = 1.0 / bridge.internal_resistance + 0.5 * (g1 + g2);
+                CircuitResidual {
+                    g: q_dot + v / bridge.internal_resistance + i_b,
+                    dg_dq: g_v / c_s,
+                    dg_dqdot: 1.0,
+                    dg_dvp: -g_v,
+                    dg_dvst: 0.5 * (g2 - g1),
+                }
+            }
         }
+    }
+
+    /// The rectifier's storage equation at the charge `q`, the induced voltage `v_p`,
+    /// the storage voltage `v_st` and its rate `v_st_dot` (`None` for the other
+    /// circuits). With `u₁ = (V − V_st)/2`, `u₂ = (−V − V_st)/2` and `g_k = I'(u_k)`:
+    /// `∂i_dc/∂V = (g₁ − g₂)/2`, `∂i_dc/∂V_st = −(g₁ + g₂)/2`.
+    pub fn storage_residual(&self, q: f64, v_p: f64, c_s: f64, v_st: f64, v_st_dot: f64) -> Option<StorageResidual> {
+        let Circuit::Rectifier { bridge, load_on } = *self else { return None };
+        let v = q / c_s - v_p;
+        let (_, i_dc, g1, g2) = bridge.bridge(v, v_st);
+        let g_l = bridge.load.conductance(load_on);
+        let dg_dv = -0.5 * (g1 - g2);
+        Some(StorageResidual {
+            g: bridge.storage_capacitance * v_st_dot - i_dc + g_l * v_st,
+            dg_dq: dg_dv / c_s,
+            dg_dvp: -dg_dv,
+            dg_dvst: 0.5 * (g1 + g2) + g_l,
+            dg_dvstdot: bridge.storage_capacitance,
+        })
     }
 
     /// Electrical outputs at a state with charge `q`, induced voltage `v_p` and patch
@@ -137,8 +205,9 @@ impl Circuit {
     /// the Norton port), the current into the outside circuit and the power delivered
     /// to it. For the resistive load that current flows through R; for the Norton port
     /// it is `source_current`, the source's mean current over the last step
-    /// (the circuit side splits it between C^S, r and its load).
-    pub fn outputs(&self, q: f64, v_p: f64, c_s: f64, source_current: f64) -> CircuitOutputs {
+    /// (the circuit side splits it between C^S, r and its load). For the rectifier
+    /// (at the storage voltage `v_st`) it is the current `i_b` into the bridge.
+    pub fn outputs(&self, q: f64, v_p: f64, c_s: f64, source_current: f64, v_st: f64) -> CircuitOutputs {
         match *self {
             Circuit::Resistive { load, leakage } => {
                 let v = q / c_s - v_p;
@@ -156,8 +225,44 @@ impl Circuit {
                 let (v, i) = (terminal_voltage, source_current);
                 CircuitOutputs { voltage: v, current: i, power: v * i, leakage_power: 0.0 }
             }
+            Circuit::Rectifier { bridge, .. } => {
+                let v = q / c_s - v_p;
+                let (i_b, ..) = bridge.bridge(v, v_st);
+                CircuitOutputs {
+                    voltage: v,
+                    current: i_b,
+                    power: v * i_b,
+                    leakage_power: v * v / bridge.internal_resistance,
+                }
+            }
         }
     }
+
+    /// The rectifier's storage-side powers at the terminal voltage `v` and storage
+    /// voltage `v_st` (zero for the other circuits).
+    pub fn storage_powers(&self, v: f64, v_st: f64) -> StoragePowers {
+        let Circuit::Rectifier { bridge, load_on } = *self else { return StoragePowers::default() };
+        let [u1, u2] = junction_voltages(v, v_st);
+        let (i1, _) = bridge.diode.current(u1);
+        let (i2, _) = bridge.diode.current(u2);
+        StoragePowers {
+            rectified: v_st * (i1 + i2),
+            diodes: 2.0 * (u1 * i1 + u2 * i2),
+            load: bridge.load.conductance(load_on) * v_st * v_st,
+        }
+    }
+}
+
+/// Where the power into the bridge goes (`V i_b = rectified + diodes`; `rectified`
+/// = d(½C_st V_st²)/dt + `load`), see [`crate::piezo::rectifier`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StoragePowers {
+    /// Delivered by the bridge to the storage node, `V_st i_dc` \[W\].
+    pub rectified: f64,
+    /// Dissipated in the four diodes, `2 (u₁ I(u₁) + u₂ I(u₂))` \[W\].
+    pub diodes: f64,
+    /// Dissipated in the storage load, `G_L V_st²` \[W\].
+    pub load: f64,
 }
 
 /// The circuit's outputs at one instant.
@@ -182,18 +287,71 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences() {
-        for c in [Circuit::Resistive { load: 1e6, leakage: 4e8 }, Circuit::Norton { terminal_voltage: 1.5 }] {
-            let (q, qd, vp) = (2e-9, 3e-7, 0.7);
-            let r = c.residual(q, qd, vp, C_S);
+        let bridge = Rectifier {
+            patch_capacitance: C_S,
+            internal_resistance: 4e8,
+            storage_capacitance: 1e-5,
+            diode: crate::piezo::rectifier::Diode::RB520S30,
+            load: crate::piezo::rectifier::Load::Resistive { resistance: 1e7 },
+        };
+        // The rectifier at V = 0.9 V, V_st = 0.4 V: D1 and D4 forward biased by 0.25 V.
+        for (c, q) in [
+            (Circuit::Resistive { load: 1e6, leakage: 4e8 }, 2e-9),
+            (Circuit::Norton { terminal_voltage: 1.5 }, 2e-9),
+            (Circuit::Rectifier { bridge, load_on: true }, 1.6 * C_S),
+        ] {
+            let (qd, vp) = (3e-7, 0.7);
+            let r = c.residual(q, qd, vp, C_S, 0.4);
             let hq = 1e-15;
-            let fd_q = (c.residual(q + hq, qd, vp, C_S).g - c.residual(q - hq, qd, vp, C_S).g) / (2.0 * hq);
+            let fd_q = (c.residual(q + hq, qd, vp, C_S, 0.4).g - c.residual(q - hq, qd, vp, C_S, 0.4).g) / (2.0 * hq);
             let hd = 1e-12;
-            let fd_d = (c.residual(q, qd + hd, vp, C_S).g - c.residual(q, qd - hd, vp, C_S).g) / (2.0 * hd);
+            let fd_d = (c.residual(q, qd + hd, vp, C_S, 0.4).g - c.residual(q, qd - hd, vp, C_S, 0.4).g) / (2.0 * hd);
             let hv = 1e-6;
-            let fd_v = (c.residual(q, qd, vp + hv, C_S).g - c.residual(q, qd, vp - hv, C_S).g) / (2.0 * hv);
+            let fd_v = (c.residual(q, qd, vp + hv, C_S, 0.4).g - c.residual(q, qd, vp - hv, C_S, 0.4).g) / (2.0 * hv);
             assert!((fd_q - r.dg_dq).abs() <= 1e-6 * r.dg_dq.abs(), "piezo::circuit dg/dQ {c:?}");
             assert!((fd_d - r.dg_dqdot).abs() <= 1e-6, "piezo::circuit dg/dQdot {c:?}");
             assert!((fd_v - r.dg_dvp).abs() <= 1e-6 * r.dg_dvp.abs().max(1.0), "piezo::circuit dg/dVp {c:?}");
+            let hs = 1e-7;
+            let fd_s = (c.residual(q, qd, vp, C_S, 0.4 + hs).g - c.residual(q, qd, vp, C_S, 0.4 - hs).g) / (2.0 * hs);
+            assert!(
+                (fd_s - r.dg_dvst).abs() <= 1e-6 * r.dg_dq.abs() * C_S,
+                "piezo::circuit dg/dV_st {fd_s:e} vs {:e} {c:?}",
+                r.dg_dvst
+            );
+        }
+    }
+
+    /// The rectifier's storage equation and its derivatives against central finite
+    /// differences, with D1/D4 forward biased (V = 0.9 V, V_st = 0.4 V) and with the
+    /// bridge blocking (V = 0.2 V, V_st = 0.6 V), tolerance 1e-6 of the largest
+    /// conductance in the row.
+    #[test]
+    fn storage_derivatives_match_finite_differences() {
+        let bridge = Rectifier {
+            patch_capacitance: C_S,
+            internal_resistance: 4e8,
+            storage_capacitance: 1e-5,
+            diode: crate::piezo::rectifier::Diode::RB520S30,
+            load: crate::piezo::rectifier::Load::Resistive { resistance: 1e7 },
+        };
+        let c = Circuit::Rectifier { bridge, load_on: true };
+        assert!(Circuit::Norton { terminal_voltage: 1.0 }.storage_residual(0.0, 0.0, C_S, 0.0, 0.0).is_none());
+        for (v, v_st) in [(0.9, 0.4), (0.2, 0.6)] {
+            let (vp, v_st_dot) = (0.7, 2.0);
+            let q = (v + vp) * C_S;
+            let g = |q: f64, vp: f64, w: f64, wd: f64| c.storage_residual(q, vp, C_S, w, wd).unwrap().g;
+            let r = c.storage_residual(q, vp, C_S, v_st, v_st_dot).unwrap();
+            let scale = r.dg_dvst.abs().max(r.dg_dvp.abs());
+            let (hq, hv) = (1e-16, 1e-7);
+            let fd_q = (g(q + hq, vp, v_st, v_st_dot) - g(q - hq, vp, v_st, v_st_dot)) / (2.0 * hq);
+            let fd_p = (g(q, vp + hv, v_st, v_st_dot) - g(q, vp - hv, v_st, v_st_dot)) / (2.0 * hv);
+            let fd_s = (g(q, vp, v_st + hv, v_st_dot) - g(q, vp, v_st - hv, v_st_dot)) / (2.0 * hv);
+            let fd_d = (g(q, vp, v_st, v_st_dot + 1.0) - g(q, vp, v_st, v_st_dot - 1.0)) / 2.0;
+            let ok = |fd: f64, an: f64, s: f64| (fd - an).abs() <= 1e-6 * s;
+            assert!(ok(fd_q * C_S, r.dg_dq * C_S, scale), "piezo::circuit storage dg/dQ at V = {v}");
+            assert!(ok(fd_p, r.dg_dvp, scale), "piezo::circuit storage dg/dV_p at V = {v}");
+            assert!(ok(fd_s, r.dg_dvst, scale), "piezo::circuit storage dg/dV_st at V = {v}");
+            assert!(ok(fd_d, r.dg_dvstdot, r.dg_dvstdot), "piezo::circuit storage dg/dV_st' at V = {v}");
         }
     }
 
@@ -213,9 +371,9 @@ mod tests {
     #[test]
     fn open_circuit_keeps_charge() {
         let c = Circuit::Resistive { load: f64::INFINITY, leakage: f64::INFINITY };
-        let r = c.residual(1e-9, 0.0, 0.3, C_S);
+        let r = c.residual(1e-9, 0.0, 0.3, C_S, 0.0);
         assert_eq!(r.g, 0.0);
-        let o = c.outputs(1e-9, 0.3, C_S, 0.0);
+        let o = c.outputs(1e-9, 0.3, C_S, 0.0, 0.0);
         assert_eq!(o.current, 0.0);
         assert_eq!(o.power, 0.0);
     }
@@ -240,7 +398,7 @@ mod tests {
     #[test]
     fn resistive_power_is_v_squared_over_r() {
         let c = Circuit::Resistive { load: 2e6, leakage: 4e8 };
-        let o = c.outputs(1e-9, 0.1, C_S, 0.0);
+        let o = c.outputs(1e-9, 0.1, C_S, 0.0, 0.0);
         assert!((o.power - o.voltage * o.voltage / 2e6).abs() < 1e-18);
         assert!(o.power >= 0.0);
     }

@@ -410,7 +410,9 @@ fn newton_direction(res: &Residual) -> [f64; 2] {
 
 /// The largest step fraction ≤ 1 along `d` that raises no junction voltage more than
 /// [`MAX_JUNCTION_RISE`] `n V_T` above `max(u, 0)`.
-fn junction_limit(v: f64, w: f64, d: [f64; 2], phi: f64) -> f64 {
+/// Used by this module's Newton and by the monolithic harvester's
+/// ([`crate::coupled::system`]), with `(V, V_st)` and the update `d` of both.
+pub fn junction_limit(v: f64, w: f64, d: [f64; 2], phi: f64) -> f64 {
     let u = junction_voltages(v, w);
     let du = [0.5 * (d[0] - d[1]), 0.5 * (-d[0] - d[1])];
     let mut alpha: f64 = 1.0;
