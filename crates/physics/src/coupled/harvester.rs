@@ -1105,4 +1105,104 @@ mod tests {
             "coupled::harvester: Σ i_s Δt = {charge:e} C, −C^S ΔV_p = {expected:e} C"
         );
     }
+
+    /// Where the energy of a run with the rectifier goes, per step.
+    #[derive(Debug, Default)]
+    struct RectifierBooks {
+        source_work: f64,
+        stored: f64,
+        leakage: f64,
+        diodes: f64,
+        load: f64,
+        rectified: f64,
+        storage_voltage: f64,
+        max_newton: usize,
+    }
+
+    /// The beam in vacuum released from 1 cm at the tip, the rectifier charging 100 nF
+    /// into 1 MΩ, `steps` steps of `dt`: the source work Σ ½(V_n + V_{n+1})·(−C^S ΔV_p)
+    /// (the source's exact charge per step at the trapezoidal voltage) and the
+    /// trapezoidal integrals of the dissipated powers.
+    fn rectifier_books(dt: f64, steps: usize) -> RectifierBooks {
+        let mut cfg = HarvesterConfig::paper_default();
+        cfg.fluid.density = 0.0;
+        cfg.beam.elements = 6;
+        cfg.excitation.force = 0.0;
+        cfg.initial.tip_deflection = 0.01;
+        cfg.solver.time_step = dt;
+        cfg.circuit.kind = CircuitKind::Rectifier;
+        cfg.circuit.rectifier.storage.capacitance = 100e-9;
+        cfg.circuit.rectifier.load.resistance = 1e6;
+        let mut h = Harvester::new(&cfg).unwrap();
+        let c_s = h.patch().unwrap().capacitance;
+        let c_st = cfg.circuit.rectifier.storage.capacitance;
+        let r = cfg.circuit.internal_resistance;
+        let circuit = h.rectifier().expect("coupled::harvester: the rectifier is configured");
+        let inputs = StepInputs { flow_speed: 0.0, circuit };
+        let powers = |h: &Harvester| {
+            let s = h.snapshot(circuit);
+            let p = h.rectifier().unwrap().storage_powers(s.circuit.voltage, s.storage_voltage);
+            (s, p)
+        };
+        let (mut s0, mut p0) = powers(&h);
+        let energy = |s: &Snapshot| 0.5 * c_s * s.circuit.voltage.powi(2) + s.stored_energy;
+        let first = energy(&s0);
+        let mut b = RectifierBooks::default();
+        for _ in 0..steps {
+            let report = h.step(&inputs, dt).unwrap();
+            b.max_newton = b.max_newton.max(report.newton_iterations);
+            let (s1, p1) = powers(&h);
+            let (v0, v1) = (s0.circuit.voltage, s1.circuit.voltage);
+            b.source_work += 0.5 * (v0 + v1) * (-c_s * (s1.induced_voltage - s0.induced_voltage));
+            b.leakage += 0.5 * (v0 * v0 + v1 * v1) / r * dt;
+            b.diodes += 0.5 * (p0.diodes + p1.diodes) * dt;
+            b.load += 0.5 * (p0.load + p1.load) * dt;
+            (s0, p0) = (s1, p1);
+        }
+        b.stored = energy(&s0) - first;
+        b.rectified = s0.rectified_energy;
+        b.storage_voltage = s0.storage_voltage;
+        assert!((s0.stored_energy - 0.5 * c_st * b.storage_voltage.powi(2)).abs() < 1e-20);
+        b
+    }
+
+    /// The monolithic rectifier's energy balance over 0.1 s (three periods of the
+    /// beam's first mode): source work = ΔE(C^S, C_st) + leakage + diodes + load.
+    /// Reference: Kirchhoff's laws of the circuit (`piezo::rectifier` module docs,
+    /// Energy), V i_s = d(½C^S V²)/dt + V²/r + V i_b, V i_b = V_st i_dc + P_diodes,
+    /// V_st i_dc = d(½C_st V_st²)/dt + G_L V_st². The generalised-α scheme and the
+    /// trapezoidal books satisfy it to their second-order discretisation error only:
+    /// tolerance 1e-4 of the source work at Δt = 1e-4 s (measured 3.5e-5, of which
+    /// the diodes took 55 %), and halving Δt must divide the error by at least 3
+    /// (measured 4.0). Also: the bridge's delivered energy (`rectified_energy`) =
+    /// ΔE(C_st) + load, 1e-4 of it (measured 5e-5). At most 10 Newton iterations per
+    /// step (measured 3: the junction limiting is rarely active at this step).
+    #[test]
+    fn rectifier_energy_balance() {
+        let coarse = rectifier_books(1e-4, 1000);
+        let fine = rectifier_books(5e-5, 2000);
+        let imbalance = |b: &RectifierBooks| b.source_work - b.stored - b.leakage - b.diodes - b.load;
+        assert!(coarse.storage_voltage > 0.2, "coupled::harvester: the storage did not charge: {coarse:?}");
+        assert!(coarse.max_newton <= 10, "coupled::harvester: Newton iterations per step: {coarse:?}");
+        assert!(coarse.diodes > 0.0 && coarse.load > 0.0, "coupled::harvester: {coarse:?}");
+        assert!(
+            imbalance(&coarse).abs() <= 1e-4 * coarse.source_work,
+            "coupled::harvester / coupled::system (rectifier rows): energy imbalance {:e} J of {:e} J: {coarse:?}",
+            imbalance(&coarse),
+            coarse.source_work
+        );
+        assert!(
+            3.0 * imbalance(&fine).abs() <= imbalance(&coarse).abs(),
+            "coupled::harvester: the imbalance is not second order in the step: {:e} J at 5e-5 s, {:e} J at 1e-4 s",
+            imbalance(&fine),
+            imbalance(&coarse)
+        );
+        let storage_side = coarse.rectified - 0.5 * 100e-9 * coarse.storage_voltage.powi(2) - coarse.load;
+        assert!(
+            storage_side.abs() <= 1e-4 * coarse.rectified,
+            "coupled::harvester: the bridge delivered {:e} J, storage + load took {:e} J",
+            coarse.rectified,
+            coarse.rectified - storage_side
+        );
+    }
 }
