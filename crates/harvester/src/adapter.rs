@@ -11,13 +11,17 @@ use crate::advice;
 use crate::model::{Inputs, ModelError, Physics, Snapshot};
 
 /// Tag of the physics state inside the FMU state blob.
-const STATE_TAG: &[u8; 8] = b"HARV0002";
+const STATE_TAG: &[u8; 8] = b"HARV0003";
 
-/// The circuit the FMU's inputs select for `harvester`: the load R ∥ r, or the Norton
-/// port (`circuit.external`), whose circuit side holds C^S and r.
+/// The circuit the FMU's inputs select for `harvester`: the load R ∥ r, the Norton
+/// port (`circuit.external`), whose circuit side holds C^S and r, or the rectifier
+/// (`circuit.kind = rectifier`; the inputs `load_resistance` and `terminal_voltage`
+/// are then unused).
 fn circuit_of(harvester: &Harvester, inputs: &Inputs) -> Circuit {
     if harvester.config().circuit.external {
         Circuit::Norton { terminal_voltage: inputs.terminal_voltage }
+    } else if let Some(rectifier) = harvester.rectifier() {
+        rectifier
     } else {
         Circuit::Resistive {
             load: inputs.load_resistance,
@@ -44,6 +48,7 @@ impl Physics for Harvester {
             s.circuit.current,
             s.source_current,
             s.lift,
+            s.storage_voltage,
         ]
         .iter()
         .all(|v| v.is_finite());
@@ -63,6 +68,9 @@ impl Physics for Harvester {
             source_current: s.source_current,
             lift: s.lift,
             piezo_strain_max: s.piezo_strain_max,
+            storage_voltage: s.storage_voltage,
+            stored_energy: s.stored_energy,
+            rectified_energy: s.rectified_energy,
         }
     }
 

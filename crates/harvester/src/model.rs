@@ -113,6 +113,13 @@ pub struct Snapshot {
     pub lift: f64,
     /// Largest absolute axial strain in the piezoelectric layer \[-\].
     pub piezo_strain_max: f64,
+    /// The rectifier's storage voltage V_st \[V\] (`circuit.kind = rectifier`; else 0).
+    pub storage_voltage: f64,
+    /// The rectifier's stored energy C_st V_st²/2 \[J\] (else 0).
+    pub stored_energy: f64,
+    /// The energy the rectifier's bridge delivered to the storage node since the
+    /// start, ∫ V_st i_dc dt \[J\] (else 0).
+    pub rectified_energy: f64,
 }
 
 /// The FMU's outputs: the physics' [`Snapshot`] plus what the model derives from it.
@@ -152,6 +159,12 @@ pub struct Outputs {
     pub piezo_strain_max: f64,
     /// RMS tip displacement \[m\], over the same interval as `rms_voltage`.
     pub rms_tip_displacement: f64,
+    /// See [`Snapshot::storage_voltage`].
+    pub storage_voltage: f64,
+    /// See [`Snapshot::stored_energy`].
+    pub stored_energy: f64,
+    /// See [`Snapshot::rectified_energy`].
+    pub rectified_energy: f64,
 }
 
 impl Outputs {
@@ -174,6 +187,9 @@ impl Outputs {
             lift: s.lift,
             piezo_strain_max: s.piezo_strain_max,
             rms_tip_displacement: st.window.rms_tip_displacement,
+            storage_voltage: s.storage_voltage,
+            stored_energy: s.stored_energy,
+            rectified_energy: s.rectified_energy,
         }
     }
 

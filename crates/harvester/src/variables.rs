@@ -21,7 +21,9 @@
 //! - Outputs (continuous, `initial="calculated"`).
 
 use crate::model::{Inputs, Outputs};
-use flutter_physics::config::{Curvature, DampingConfig, EndCondition, HarvesterConfig, SpanwiseSpacing};
+use flutter_physics::config::{
+    CircuitKind, Curvature, DampingConfig, EndCondition, HarvesterConfig, SpanwiseSpacing, StorageLoadKind,
+};
 
 mod doc;
 mod variant;
@@ -144,6 +146,35 @@ pub static DAMPING_MODEL: EnumType = EnumType {
         ("modal_ratio", "alpha, beta from equal damping ratios of modes 1 and 2 (damping.zeta, Eq. 14)"),
     ],
 };
+
+/// [`CircuitKind`] as an enumeration.
+pub static CIRCUIT_KIND: EnumType = EnumType {
+    name: "CircuitKind",
+    description: "the internal circuit across the patch (when circuit.external is false)",
+    items: &[
+        ("resistive", "the load R (input load_resistance) in parallel with circuit.internal_resistance (Eq. 13)"),
+        (
+            "rectifier",
+            "a full-bridge rectifier (diode.*) charging storage.capacitance with load.* across it, solved monolithically with the beam",
+        ),
+    ],
+};
+/// [`StorageLoadKind`] as an enumeration (the circuit FMU's `LoadKind`).
+pub static LOAD_KIND: EnumType = EnumType {
+    name: "LoadKind",
+    description: "what loads the storage capacitor",
+    items: &[
+        ("resistive", "load.resistance across the storage"),
+        (
+            "threshold",
+            "load.on_resistance, connected above load.v_on and disconnected below load.v_off (an undervoltage lockout)",
+        ),
+    ],
+};
+
+/// Every enumeration type, in the order of the model description's `TypeDefinitions`.
+pub static ENUMERATIONS: &[&EnumType] =
+    &[&END_CONDITION, &SPANWISE_SPACING, &CURVATURE, &DAMPING_MODEL, &CIRCUIT_KIND, &LOAD_KIND];
 
 /// How a variable is read and written.
 #[derive(Clone, Copy)]
@@ -488,6 +519,34 @@ pub static VARIABLES: &[Variable] = &[
     )
     .shown_in("uA")
     .nominal(1e-5),
+    output!(
+        23,
+        "storage_voltage",
+        Some("V"),
+        "circuit.kind = rectifier: storage capacitor voltage V_st (0 for the other circuits)",
+        storage_voltage,
+        depends on []
+    ),
+    output!(
+        24,
+        "stored_energy",
+        Some("J"),
+        "circuit.kind = rectifier: energy in the storage capacitor, storage.capacitance * V_st^2 / 2",
+        stored_energy,
+        depends on []
+    )
+    .shown_in("uJ")
+    .nominal(1e-5),
+    output!(
+        25,
+        "rectified_energy",
+        Some("J"),
+        "circuit.kind = rectifier: energy the bridge delivered to the storage node (storage + load) since the start, integral of V_st * i_dc (trapezoidal over the internal steps; the circuit FMU's harvested_energy)",
+        rectified_energy,
+        depends on []
+    )
+    .shown_in("uJ")
+    .nominal(1e-5),
     // ---- parameters: model ----------------------------------------------------------
     Variable {
         vr: 100,
@@ -665,6 +724,138 @@ pub static VARIABLES: &[Variable] = &[
         description: "constant-strain patch capacitance C^S = piezo.permittivity * patch.width * patch.length / patch.pvdf_thickness (Eq. 12): the Norton port's circuit side holds it",
         access: Access::Calculated(|p: &Parameters| flutter_physics::piezo::patch::capacitance(&p.config)),
     },
+    Variable {
+        vr: 503,
+        name: "circuit.kind",
+        unit: None,
+        display_unit: None,
+        nominal: None,
+        min: None,
+        max: None,
+        description: "internal circuit when circuit.external is false: resistive (the load R, Eq. 13) or rectifier (bridge + storage + load, solved monolithically; the circuit FMU's circuit)",
+        access: Access::Enum(
+            &CIRCUIT_KIND,
+            |p: &Parameters| match p.config.circuit.kind {
+                CircuitKind::Resistive => 1,
+                CircuitKind::Rectifier => 2,
+            },
+            |p: &mut Parameters, v: i32| {
+                p.config.circuit.kind = if v == 2 { CircuitKind::Rectifier } else { CircuitKind::Resistive };
+            },
+        ),
+    },
+    // ---- parameters: the rectifier of circuit.kind = rectifier (the circuit FMU's names
+    // and start values, flutter_physics::piezo::rectifier) ----------------------------
+    real!(
+        510,
+        "storage.capacitance",
+        Some("F"),
+        [1e-15, 1e3],
+        "circuit.kind = rectifier: storage capacitance C_st",
+        circuit.rectifier.storage.capacitance
+    )
+    .shown_in("uF")
+    .nominal(1e-5),
+    real!(
+        511,
+        "storage.initial_voltage",
+        Some("V"),
+        [0.0, 1e3],
+        "circuit.kind = rectifier: storage voltage V_st at the start",
+        circuit.rectifier.storage.initial_voltage
+    ),
+    real!(
+        520,
+        "diode.saturation_current",
+        Some("A"),
+        [1e-20, 1.0],
+        "circuit.kind = rectifier: Shockley saturation current I_S of each bridge diode (SPICE IS; start: Nexperia RB520S30 model)",
+        circuit.rectifier.diode.saturation_current
+    )
+    .nominal(1e-7),
+    real!(
+        521,
+        "diode.emission_coefficient",
+        None,
+        [0.5, 10.0],
+        "circuit.kind = rectifier: emission coefficient n (SPICE N; start: Nexperia RB520S30 model)",
+        circuit.rectifier.diode.emission_coefficient
+    ),
+    real!(
+        522,
+        "diode.parallel_resistance",
+        Some("Ohm"),
+        [1.0, 1e300],
+        "circuit.kind = rectifier: resistance across each junction (the RB520S30 model's R1; 1e300: none)",
+        circuit.rectifier.diode.parallel_resistance
+    )
+    .shown_in("MOhm")
+    .nominal(1e8),
+    real!(
+        523,
+        "diode.temperature",
+        None,
+        [1.0, 1000.0],
+        "circuit.kind = rectifier: junction temperature T [K], thermal voltage V_T = k T / q (start: SPICE's TNOM, 27 degC)",
+        circuit.rectifier.diode.temperature
+    ),
+    Variable {
+        vr: 530,
+        name: "load.kind",
+        unit: None,
+        display_unit: None,
+        nominal: None,
+        min: None,
+        max: None,
+        description: "circuit.kind = rectifier: resistive, or threshold-switched (hysteretic, like a power manager's undervoltage lockout; switched at the end of each internal step)",
+        access: Access::Enum(
+            &LOAD_KIND,
+            |p: &Parameters| match p.config.circuit.rectifier.load.kind {
+                StorageLoadKind::Resistive => 1,
+                StorageLoadKind::Threshold => 2,
+            },
+            |p: &mut Parameters, v: i32| {
+                p.config.circuit.rectifier.load.kind =
+                    if v == 2 { StorageLoadKind::Threshold } else { StorageLoadKind::Resistive };
+            },
+        ),
+    },
+    real!(
+        531,
+        "load.resistance",
+        Some("Ohm"),
+        [1e-3, 1e300],
+        "circuit.kind = rectifier: R_L of the resistive load on the storage (1e300: none; not the input load_resistance across the patch)",
+        circuit.rectifier.load.resistance
+    )
+    .shown_in("MOhm")
+    .nominal(1e6),
+    real!(
+        532,
+        "load.on_resistance",
+        Some("Ohm"),
+        [1e-3, 1e300],
+        "circuit.kind = rectifier: R_on of the threshold load while connected",
+        circuit.rectifier.load.on_resistance
+    )
+    .shown_in("kOhm")
+    .nominal(1e5),
+    real!(
+        533,
+        "load.v_on",
+        Some("V"),
+        [0.0, 1e3],
+        "circuit.kind = rectifier: the threshold load connects when V_st rises above it",
+        circuit.rectifier.load.v_on
+    ),
+    real!(
+        534,
+        "load.v_off",
+        Some("V"),
+        [0.0, 1e3],
+        "circuit.kind = rectifier: the threshold load disconnects when V_st falls below it (< load.v_on)",
+        circuit.rectifier.load.v_off
+    ),
     // ---- parameters: damping (Table 2/3, Eq. 14) --------------------------------------
     Variable {
         vr: 600,
@@ -1047,6 +1238,7 @@ mod tests {
             let name = match path.as_str() {
                 "fluid.flow_speed" => "flow_speed",
                 "circuit.load_resistance" => "load_resistance",
+                p if p.starts_with("circuit.rectifier.") => p.trim_start_matches("circuit.rectifier."),
                 p if p.starts_with("damping.rayleigh.") => &p.replace("damping.rayleigh.", "damping."),
                 p => p,
             };

@@ -7,8 +7,7 @@
 use std::fmt::Write;
 
 use super::{
-    Access, CURVATURE, Causality, DAMPING_MODEL, END_CONDITION, EnumType, SPANWISE_SPACING, VARIABLES,
-    VARIANTS, Variable, Variant, fmt_real, generic,
+    Access, Causality, ENUMERATIONS, EnumType, VARIABLES, VARIANTS, Variable, Variant, fmt_real, generic,
 };
 
 /// Where the page is committed, relative to the workspace root (the packager copies
@@ -309,10 +308,10 @@ fn variables_table() -> String {
 
 fn enumerations() -> String {
     let mut s = String::from("<p>Enumerations (set as Integers):</p>\n<ul>\n");
-    for t in [&END_CONDITION, &SPANWISE_SPACING, &CURVATURE, &DAMPING_MODEL] {
+    for t in ENUMERATIONS {
         let users: Vec<&str> = VARIABLES
             .iter()
-            .filter(|v| matches!(v.access, Access::Enum(e, ..) if std::ptr::eq(e, t)))
+            .filter(|v| matches!(v.access, Access::Enum(e, ..) if std::ptr::eq(e, *t)))
             .map(|v| v.name)
             .collect();
         let _ = writeln!(

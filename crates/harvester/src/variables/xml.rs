@@ -6,10 +6,7 @@ use std::io;
 use quick_xml::Writer;
 use quick_xml::events::{BytesDecl, Event};
 
-use super::{
-    Access, BaseType, CURVATURE, Causality, DAMPING_MODEL, END_CONDITION, SPANWISE_SPACING, VARIABLES,
-    Variant, fmt_real,
-};
+use super::{Access, BaseType, Causality, ENUMERATIONS, VARIABLES, Variant, fmt_real};
 
 /// The log categories declared in the model description: the FMI layer's.
 pub use fmi2_slave::LOG_CATEGORIES;
@@ -37,11 +34,11 @@ pub static UNITS: &[Unit] = &[
     Unit { name: "kg/m3", base: [1, -3, 0, 0], display: &[] },
     Unit { name: "Pa", base: [1, -1, -2, 0], display: &[("GPa", 1e-9)] },
     Unit { name: "N", base: [1, 1, -2, 0], display: &[("mN", 1e3)] },
-    Unit { name: "J", base: [1, 2, -2, 0], display: &[("mJ", 1e3)] },
+    Unit { name: "J", base: [1, 2, -2, 0], display: &[("mJ", 1e3), ("uJ", 1e6)] },
     Unit { name: "W", base: [1, 2, -3, 0], display: &[("mW", 1e3), ("uW", 1e6)] },
     Unit { name: "V", base: [1, 2, -3, -1], display: &[] },
     Unit { name: "A", base: [0, 0, 0, 1], display: &[("uA", 1e6)] },
-    Unit { name: "F", base: [-1, -2, 4, 2], display: &[("nF", 1e9)] },
+    Unit { name: "F", base: [-1, -2, 4, 2], display: &[("nF", 1e9), ("uF", 1e6)] },
     Unit { name: "Ohm", base: [1, 2, -3, -2], display: &[("kOhm", 1e-3), ("MOhm", 1e-6)] },
     Unit { name: "V/m", base: [1, 1, -3, -1], display: &[] },
     Unit { name: "F/m", base: [-1, -3, 4, 2], display: &[("pF/m", 1e12)] },
@@ -157,7 +154,7 @@ fn units(w: &mut W) -> io::Result<()> {
 
 fn type_definitions(w: &mut W) -> io::Result<()> {
     w.create_element("TypeDefinitions").write_inner_content(|w| {
-        for t in [&END_CONDITION, &SPANWISE_SPACING, &CURVATURE, &DAMPING_MODEL] {
+        for t in ENUMERATIONS {
             w.create_element("SimpleType")
                 .with_attribute(("name", t.name))
                 .with_attribute(("description", t.description))

@@ -1176,7 +1176,7 @@ mod tests {
     /// the diodes took 55 %), and halving Δt must divide the error by at least 3
     /// (measured 4.0). Also: the bridge's delivered energy (`rectified_energy`) =
     /// ΔE(C_st) + load, 1e-4 of it (measured 5e-5). At most 10 Newton iterations per
-    /// step (measured 3: the junction limiting is rarely active at this step).
+    /// step (measured 3).
     #[test]
     fn rectifier_energy_balance() {
         let coarse = rectifier_books(1e-4, 1000);
