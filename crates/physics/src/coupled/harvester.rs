@@ -515,10 +515,10 @@ impl Harvester {
         let inputs = &StepInputs { circuit: self.with_load_switch(inputs.circuit), ..*inputs };
         let unheld = self.hold_terminal_voltage(inputs.circuit);
         let v_p = self.induced_voltage();
-        let rectified_before = self.storage_powers(inputs.circuit).rectified;
+        let v_st_before = self.terminal_and_storage_voltage(inputs.circuit).1;
         let result = self.step_halving(inputs, dt, 0);
         if result.is_ok() {
-            self.after_rectifier_step(inputs.circuit, rectified_before, dt);
+            self.after_rectifier_step(inputs.circuit, v_st_before, dt);
         }
         match (&result, unheld) {
             (Ok(_), Some(_)) => {
@@ -539,12 +539,6 @@ impl Harvester {
         }
     }
 
-    /// The rectifier's storage-side powers at the current state (zero otherwise).
-    fn storage_powers(&self, circuit: Circuit) -> crate::piezo::circuit::StoragePowers {
-        let (v, v_st) = self.terminal_and_storage_voltage(circuit);
-        circuit.storage_powers(v, v_st)
-    }
-
     /// The terminal voltage Q/C^S − V_p and the storage voltage of the current state
     /// (0 without a patch; V_st = 0 without the rectifier).
     fn terminal_and_storage_voltage(&self, circuit: Circuit) -> (f64, f64) {
@@ -558,14 +552,25 @@ impl Harvester {
         (v, v_st)
     }
 
-    /// After a successful step with the rectifier: the bridge's delivered energy
-    /// (trapezoidal, from `rectified_before` \[W\] at the step's start) and the load
-    /// switch from the new V_st.
-    fn after_rectifier_step(&mut self, circuit: Circuit, rectified_before: f64, dt: f64) {
-        let Circuit::Rectifier { bridge, .. } = circuit else { return };
-        let after = self.storage_powers(circuit).rectified;
-        self.state.rectified_energy += 0.5 * (rectified_before + after) * dt;
+    /// After a successful step with the rectifier from the storage voltage
+    /// `v_st_before`: the bridge's delivered energy and the load switch from the new
+    /// V_st.
+    ///
+    /// The energy is the charge the bridge delivered over the step by the storage
+    /// equation, ΔQ = C_st ΔV_st + Δt G_L V̄_st, at the step-mean storage voltage
+    /// V̄_st = (V_st,n + V_st,n+1)/2: second order like ∫ V_st i_dc dt (V_st is smooth),
+    /// and it keeps the storage's books exactly (Σ V̄_st ΔQ = ΔE(C_st) + the trapezoidal
+    /// load energy). Not the trapezoid of V_st i_dc at the step ends: i_dc is an
+    /// exponential of the terminal voltage, whose end-of-step values ring after each
+    /// conduction onset (the scheme's stiff-mode factor −ρ∞ per step, the patch
+    /// clamped through C^S/g ≈ 2e-5 s ≪ Δt), which biased that trapezoid by 2 % at
+    /// Δt = 1e-4 s (17 m/s, 10 µF).
+    fn after_rectifier_step(&mut self, circuit: Circuit, v_st_before: f64, dt: f64) {
+        let Circuit::Rectifier { bridge, load_on } = circuit else { return };
         let (_, v_st) = self.terminal_and_storage_voltage(circuit);
+        let mean = 0.5 * (v_st_before + v_st);
+        let charge = bridge.storage_capacitance * (v_st - v_st_before) + dt * bridge.load.conductance(load_on) * mean;
+        self.state.rectified_energy += mean * charge;
         self.state.load_on = bridge.load.switch(self.state.load_on, v_st);
     }
 
@@ -1115,6 +1120,7 @@ mod tests {
         diodes: f64,
         load: f64,
         rectified: f64,
+        rectified_trapezoid: f64,
         storage_voltage: f64,
         max_newton: usize,
     }
@@ -1157,6 +1163,7 @@ mod tests {
             b.leakage += 0.5 * (v0 * v0 + v1 * v1) / r * dt;
             b.diodes += 0.5 * (p0.diodes + p1.diodes) * dt;
             b.load += 0.5 * (p0.load + p1.load) * dt;
+            b.rectified_trapezoid += 0.5 * (p0.rectified + p1.rectified) * dt;
             (s0, p0) = (s1, p1);
         }
         b.stored = energy(&s0) - first;
@@ -1174,9 +1181,10 @@ mod tests {
     /// trapezoidal books satisfy it to their second-order discretisation error only:
     /// tolerance 1e-4 of the source work at Δt = 1e-4 s (measured 3.5e-5, of which
     /// the diodes took 55 %), and halving Δt must divide the error by at least 3
-    /// (measured 4.0). Also: the bridge's delivered energy (`rectified_energy`) =
-    /// ΔE(C_st) + load, 1e-4 of it (measured 5e-5). At most 10 Newton iterations per
-    /// step (measured 3).
+    /// (measured 4.0). Also: the bridge's delivered energy (`rectified_energy`, from the
+    /// storage equation) against the trapezoid of V_st i_dc at the step ends (both
+    /// second order here, where the beam moves slowly), 1e-4 (measured 5e-5). At
+    /// most 10 Newton iterations per step (measured 3).
     #[test]
     fn rectifier_energy_balance() {
         let coarse = rectifier_books(1e-4, 1000);
@@ -1197,12 +1205,11 @@ mod tests {
             imbalance(&fine),
             imbalance(&coarse)
         );
-        let storage_side = coarse.rectified - 0.5 * 100e-9 * coarse.storage_voltage.powi(2) - coarse.load;
         assert!(
-            storage_side.abs() <= 1e-4 * coarse.rectified,
-            "coupled::harvester: the bridge delivered {:e} J, storage + load took {:e} J",
+            (coarse.rectified - coarse.rectified_trapezoid).abs() <= 1e-4 * coarse.rectified,
+            "coupled::harvester: the bridge delivered {:e} J (rectified_energy), trapezoid of V_st i_dc {:e} J",
             coarse.rectified,
-            coarse.rectified - storage_side
+            coarse.rectified_trapezoid
         );
     }
 }

@@ -16,6 +16,51 @@
 //! step τ so that its residual is in newtons, of the size of the beam's, and
 //! Newton's relative test treats both blocks alike.
 //!
+//! # The rectifier with storage (`circuit.kind = rectifier`)
+//! The full-bridge rectifier of [`crate::piezo::rectifier`] (four identical diodes
+//! `I(u)`, storage C_st, load conductance G_L on the storage) adds the storage
+//! voltage as a further unknown η = V_st/(1 V), q = \[e_free, ξ, η\]. The patch
+//! equation is the paper's Eq. 13 with the load current replaced by the leakage and
+//! the bridge: KCL at the positive electrode, `−Q̇ = V/r + i_b(V, V_st)` with
+//! `V = Q/C^S − V_p(e)` (Eq. 12; [`crate::piezo::circuit`] derives the resistive
+//! form). The storage node is KCL `C_st V̇_st = i_dc(V, V_st) − G_L V_st`. The
+//! bridge currents are those of docs/circuit-fmu.md ("The equations and the step"):
+//! with the common-mode node at V_st/2 exactly, `u₁ = (V − V_st)/2`,
+//! `u₂ = (−V − V_st)/2`, `i_b = I(u₁) − I(u₂)`, `i_dc = I(u₁) + I(u₂)`. Rows:
+//!
+//! ```text
+//! charge:  F_s τ [ξ̇ + (V/r + i_b(V, V_st))/(C^S·1 V)]          = 0
+//! storage: F_s τ [η̇ − (i_dc(V, V_st) − G_L V_st)/(C_st·1 V)]    = 0
+//! ```
+//!
+//! both in volts per second times F_s τ, like the resistive row. With
+//! `g_k = I'(u_k)`, `∂i_b/∂V = (g₁+g₂)/2`, `∂i_b/∂V_st = (g₂−g₁)/2`,
+//! `∂i_dc/∂V = (g₁−g₂)/2`, `∂i_dc/∂V_st = −(g₁+g₂)/2` and `∂V/∂ξ = 1 V`,
+//! `∂V/∂e = −∂V_p/∂e`, the analytic Newton matrix has the electric block
+//!
+//! ```text
+//! ∂(charge)/∂(ξ, η)  = F_s τ/C^S  · [1/r + (g₁+g₂)/2,   (g₂−g₁)/2]
+//! ∂(storage)/∂(ξ, η) = F_s τ/C_st · [(g₂−g₁)/2,   (g₁+g₂)/2 + G_L]
+//! ∂(row)/∂(ξ̇ or η̇)   = F_s τ on the diagonal
+//! ∂(row)/∂e          = −∂(row)/∂ξ · ∂V_p/∂e
+//! ```
+//!
+//! (checked against finite differences in the tests); the beam rows see only the
+//! charge (F_elec = Q ∂V_p/∂e), as with the other circuits. The residuals come from
+//! [`Circuit::residual`] and [`Circuit::storage_residual`], which call the
+//! rectifier's own bridge ([`crate::piezo::rectifier::Rectifier::bridge`]): one
+//! diode law and one bridge for the circuit FMU and the harvester.
+//!
+//! The exponentials need what the circuit FMU's Newton has: the update of each
+//! Newton iteration is limited so that no forward-biased junction voltage rises by
+//! more than `MAX_JUNCTION_RISE` n V_T ([`crate::piezo::rectifier::junction_limit`],
+//! through [`SecondOrderSystem::update_fraction`]: V from ξ and V_p(e) at the
+//! intermediate state before and after the update). No line search: the generalised-α
+//! Newton of the whole system has none, and with the limiting it converged in at most
+//! 3 iterations per step in the tests. The threshold load's switch is held over a
+//! step and decided at its end from the new V_st (`Load::switch`, as in the circuit
+//! FMU), by [`super::harvester::Harvester::step`].
+//!
 //! The aerodynamic load enters as a generalised force vector frozen during one
 //! trial step (strong coupling converges it by sub-iterations,
 //! [`super::harvester`]).
