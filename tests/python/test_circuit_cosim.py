@@ -64,13 +64,24 @@ class Slave:
         self.fmu.setReal([self.vr[name]], [x])
 
 
-def cosimulate(flow_speed, storage, t_end=T_END):
-    """The master loop; per step V_n, i_s,n, V_n+1 and the circuit's storage outputs; the
-    harvester's frequency at the end, C^S and r."""
-    harvester = Slave(HARVESTER, "harvester")
+def fast_harvester(name, flow_speed, time_step=None):
+    """The `fast` harvester FMU at `flow_speed`, in configuration mode; `time_step`:
+    its `solver.time_step` (None: the preset's, 5e-4 s, so that the internal step is
+    the communication step below it)."""
+    harvester = Slave(HARVESTER, name)
     if "preset" in harvester.vr:
         harvester.fmu.setString([harvester.vr["preset"]], ["fast"])
     harvester.set_real("flow_speed", flow_speed)
+    if time_step is not None:
+        harvester.set_real("solver.time_step", time_step)
+    return harvester
+
+
+def cosimulate(flow_speed, storage, t_end=T_END, time_step=None):
+    """The master loop; per step V_n, i_s,n, V_n+1 and the circuit's storage outputs; the
+    harvester's frequency at the end, C^S and r. `time_step`: the harvester's internal
+    step (`fast_harvester`)."""
+    harvester = fast_harvester("harvester", flow_speed, time_step)
     harvester.fmu.setBoolean([harvester.vr["circuit.external"]], [True])
     harvester.fmu.enterInitializationMode()
     harvester.fmu.exitInitializationMode()
@@ -99,6 +110,26 @@ def cosimulate(flow_speed, storage, t_end=T_END):
         s.fmu.terminate()
         s.fmu.freeInstance()
     return rows, frequency, c_s, r
+
+
+def monolithic(flow_speed, storage, time_step, t_end=T_END, step=0.01):
+    """The same rectifier and storage inside the harvester (`circuit.kind = rectifier`,
+    the circuit FMU's start values, no load), solved monolithically with the beam at the
+    internal step `time_step`; communication step `step` (the inputs are constant, so
+    it changes nothing). Returns the outputs at `t_end`."""
+    harvester = fast_harvester("monolithic", flow_speed, time_step)
+    harvester.fmu.setInteger([harvester.vr["circuit.kind"]], [2])  # rectifier
+    harvester.set_real("storage.capacitance", storage)
+    harvester.set_real("load.resistance", 1e300)
+    harvester.fmu.enterInitializationMode()
+    harvester.fmu.exitInitializationMode()
+    for k in range(int(round(t_end / step))):
+        harvester.fmu.doStep(k * step, step)
+    names = ["stored_energy", "storage_voltage", "rectified_energy", "harvested_energy", "frequency"]
+    out = {name: harvester.real(name) for name in names}
+    harvester.fmu.terminate()
+    harvester.fmu.freeInstance()
+    return out
 
 
 @pytest.mark.skipif(not os.path.exists(HARVESTER), reason=f"{HARVESTER} is missing: `cargo xtask fmu`")

@@ -152,7 +152,10 @@ pub static CIRCUIT_KIND: EnumType = EnumType {
     name: "CircuitKind",
     description: "the internal circuit across the patch (when circuit.external is false)",
     items: &[
-        ("resistive", "the load R (input load_resistance) in parallel with circuit.internal_resistance (Eq. 13)"),
+        (
+            "resistive",
+            "the load R (input load_resistance) in parallel with circuit.internal_resistance (Eq. 13)",
+        ),
         (
             "rectifier",
             "a full-bridge rectifier (diode.*) charging storage.capacitance with load.* across it, solved monolithically with the beam",

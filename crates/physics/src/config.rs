@@ -272,7 +272,11 @@ pub struct RectifierConfig {
 
 impl Default for RectifierConfig {
     fn default() -> Self {
-        Self { storage: StorageConfig::default(), diode: DiodeConfig::default(), load: StorageLoadConfig::default() }
+        Self {
+            storage: StorageConfig::default(),
+            diode: DiodeConfig::default(),
+            load: StorageLoadConfig::default(),
+        }
     }
 }
 

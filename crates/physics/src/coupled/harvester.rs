@@ -438,7 +438,9 @@ impl Harvester {
     /// load switch of the current state; `None` for the other circuits.
     pub fn rectifier(&self) -> Option<Circuit> {
         match configured_circuit(&self.config, self.patch.as_ref()) {
-            Ok(Circuit::Rectifier { bridge, .. }) => Some(Circuit::Rectifier { bridge, load_on: self.state.load_on }),
+            Ok(Circuit::Rectifier { bridge, .. }) => {
+                Some(Circuit::Rectifier { bridge, load_on: self.state.load_on })
+            }
             _ => None,
         }
     }
@@ -569,7 +571,8 @@ impl Harvester {
         let Circuit::Rectifier { bridge, load_on } = circuit else { return };
         let (_, v_st) = self.terminal_and_storage_voltage(circuit);
         let mean = 0.5 * (v_st_before + v_st);
-        let charge = bridge.storage_capacitance * (v_st - v_st_before) + dt * bridge.load.conductance(load_on) * mean;
+        let charge =
+            bridge.storage_capacitance * (v_st - v_st_before) + dt * bridge.load.conductance(load_on) * mean;
         self.state.rectified_energy += mean * charge;
         self.state.load_on = bridge.load.switch(self.state.load_on, v_st);
     }
@@ -950,7 +953,9 @@ fn configured_circuit(config: &HarvesterConfig, patch: Option<&Patch>) -> Result
     if c.external {
         return bad("`circuit.kind` = rectifier and `circuit.external` = true: choose one");
     }
-    let Some(patch) = patch else { return bad("`circuit.kind` = rectifier needs a patch (`patch.length` > 0)") };
+    let Some(patch) = patch else {
+        return bad("`circuit.kind` = rectifier needs a patch (`patch.length` > 0)");
+    };
     let r = &c.rectifier;
     if !(r.storage.capacitance > 0.0 && r.storage.capacitance.is_finite()) {
         return bad("`storage.capacitance` must be positive");

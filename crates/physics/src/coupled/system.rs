@@ -69,8 +69,8 @@ use crate::beam::dynamics::{SecondOrderSystem, TangentCoefficients};
 use crate::beam::linalg::{BorderedBandMatrix, DenseMatrix, MatrixAdd};
 use crate::beam::model::BeamModel;
 use crate::piezo::circuit::{Circuit, parallel_conductance};
-use crate::piezo::rectifier::junction_limit;
 use crate::piezo::patch::Patch;
+use crate::piezo::rectifier::junction_limit;
 
 /// Volt scale of the charge unknown: ξ = Q / (C^S · 1 V).
 pub const VOLT: f64 = 1.0;
@@ -383,7 +383,8 @@ mod tests {
         let aero = vec![0.0; n];
         let vp = patch.voltage(&beam, &qb);
         let bridge = cfg.circuit.rectifier.rectifier(patch.capacitance, cfg.circuit.internal_resistance);
-        let threshold = crate::piezo::rectifier::Load::Threshold { on_resistance: 1e5, v_on: 3.3, v_off: 2.5 };
+        let threshold =
+            crate::piezo::rectifier::Load::Threshold { on_resistance: 1e5, v_on: 3.3, v_off: 2.5 };
         for (circuit, electric) in [
             (Circuit::Resistive { load: 1e6, leakage: 4e8 }, vec![3.0]),
             (Circuit::Norton { terminal_voltage: 0.7 }, vec![3.0]),
@@ -438,11 +439,8 @@ mod tests {
                         let fd = (rp[i] - rm[i]) / (2.0 * d);
                         // The electric rows against their own largest entry: their
                         // scale (F_s τ g/C) is not the beam's.
-                        let row_scale = if i >= n {
-                            dense[i].iter().fold(0.0f64, |a, b| a.max(b.abs()))
-                        } else {
-                            scale
-                        };
+                        let row_scale =
+                            if i >= n { dense[i].iter().fold(0.0f64, |a, b| a.max(b.abs())) } else { scale };
                         assert!(
                             (fd - dense[i][j]).abs() <= 1e-6 * row_scale,
                             "coupled::system: d r[{i}]/d {}[{j}] = {fd} vs {} ({circuit:?})",

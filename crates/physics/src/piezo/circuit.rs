@@ -185,7 +185,14 @@ impl Circuit {
     /// the storage voltage `v_st` and its rate `v_st_dot` (`None` for the other
     /// circuits). With `u₁ = (V − V_st)/2`, `u₂ = (−V − V_st)/2` and `g_k = I'(u_k)`:
     /// `∂i_dc/∂V = (g₁ − g₂)/2`, `∂i_dc/∂V_st = −(g₁ + g₂)/2`.
-    pub fn storage_residual(&self, q: f64, v_p: f64, c_s: f64, v_st: f64, v_st_dot: f64) -> Option<StorageResidual> {
+    pub fn storage_residual(
+        &self,
+        q: f64,
+        v_p: f64,
+        c_s: f64,
+        v_st: f64,
+        v_st_dot: f64,
+    ) -> Option<StorageResidual> {
         let Circuit::Rectifier { bridge, load_on } = *self else { return None };
         let v = q / c_s - v_p;
         let (_, i_dc, g1, g2) = bridge.bridge(v, v_st);
@@ -303,16 +310,20 @@ mod tests {
             let (qd, vp) = (3e-7, 0.7);
             let r = c.residual(q, qd, vp, C_S, 0.4);
             let hq = 1e-15;
-            let fd_q = (c.residual(q + hq, qd, vp, C_S, 0.4).g - c.residual(q - hq, qd, vp, C_S, 0.4).g) / (2.0 * hq);
+            let fd_q = (c.residual(q + hq, qd, vp, C_S, 0.4).g - c.residual(q - hq, qd, vp, C_S, 0.4).g)
+                / (2.0 * hq);
             let hd = 1e-12;
-            let fd_d = (c.residual(q, qd + hd, vp, C_S, 0.4).g - c.residual(q, qd - hd, vp, C_S, 0.4).g) / (2.0 * hd);
+            let fd_d = (c.residual(q, qd + hd, vp, C_S, 0.4).g - c.residual(q, qd - hd, vp, C_S, 0.4).g)
+                / (2.0 * hd);
             let hv = 1e-6;
-            let fd_v = (c.residual(q, qd, vp + hv, C_S, 0.4).g - c.residual(q, qd, vp - hv, C_S, 0.4).g) / (2.0 * hv);
+            let fd_v = (c.residual(q, qd, vp + hv, C_S, 0.4).g - c.residual(q, qd, vp - hv, C_S, 0.4).g)
+                / (2.0 * hv);
             assert!((fd_q - r.dg_dq).abs() <= 1e-6 * r.dg_dq.abs(), "piezo::circuit dg/dQ {c:?}");
             assert!((fd_d - r.dg_dqdot).abs() <= 1e-6, "piezo::circuit dg/dQdot {c:?}");
             assert!((fd_v - r.dg_dvp).abs() <= 1e-6 * r.dg_dvp.abs().max(1.0), "piezo::circuit dg/dVp {c:?}");
             let hs = 1e-7;
-            let fd_s = (c.residual(q, qd, vp, C_S, 0.4 + hs).g - c.residual(q, qd, vp, C_S, 0.4 - hs).g) / (2.0 * hs);
+            let fd_s = (c.residual(q, qd, vp, C_S, 0.4 + hs).g - c.residual(q, qd, vp, C_S, 0.4 - hs).g)
+                / (2.0 * hs);
             assert!(
                 (fd_s - r.dg_dvst).abs() <= 1e-6 * r.dg_dq.abs() * C_S,
                 "piezo::circuit dg/dV_st {fd_s:e} vs {:e} {c:?}",
@@ -335,7 +346,9 @@ mod tests {
             load: crate::piezo::rectifier::Load::Resistive { resistance: 1e7 },
         };
         let c = Circuit::Rectifier { bridge, load_on: true };
-        assert!(Circuit::Norton { terminal_voltage: 1.0 }.storage_residual(0.0, 0.0, C_S, 0.0, 0.0).is_none());
+        assert!(
+            Circuit::Norton { terminal_voltage: 1.0 }.storage_residual(0.0, 0.0, C_S, 0.0, 0.0).is_none()
+        );
         for (v, v_st) in [(0.9, 0.4), (0.2, 0.6)] {
             let (vp, v_st_dot) = (0.7, 2.0);
             let q = (v + vp) * C_S;
