@@ -6,7 +6,8 @@ Master (Gauss-Seidel on the grid t_n = n h, h = 1e-4 s): the harvester steps
 mean over the step); the circuit steps the same interval with i_s,n held (backward
 Euler, C^S and r on its side, so the loop is stable); its `terminal_voltage` V_n+1
 goes back to the harvester. Harvester: `fast`, `circuit.external = true`, 15 and
-17 m/s; circuit: C^S and r copied from the harvester's `patch_capacitance` and
+17 m/s, internal step `solver.time_step` = TIME_STEP = 5e-5 s (two per communication
+step); circuit: C^S and r copied from the harvester's `patch_capacitance` and
 `circuit.internal_resistance`, storage 10 uF and 100 uF from 0 V, no load, 2 s.
 
 What is checked, per case (each a property the coupling must have, none computed by
@@ -20,13 +21,19 @@ the code under test):
 - the circuit's own books: what the bridge delivered (`harvested_energy`) equals the
   storage's energy C_st V_st^2 / 2 (no load) to the backward-Euler dissipation of C_st,
   tolerance 1e-3;
-- the storage charged, and no more than the source's work went into it.
-The stored energy at t = 2 s is reported (`pytest -s`). The monolithic reference of the
-issue (the same rectifier inside the harvester, within 2 %) is not built yet.
+- the storage charged, and no more than the source's work went into it;
+- issue 14's reference: the stored energy at t = 2 s within 2 % of the monolithic run,
+  the same rectifier and storage inside the harvester (`circuit.kind = rectifier`,
+  solved with the beam by generalised-alpha Newton) at the same internal step (its
+  own step convergence, halving `solver.time_step`, is measured in
+  docs/circuit-fmu.md), and the monolithic run's books: without a load the bridge's
+  delivered energy equals the stored energy, tolerance 1e-3.
+The stored energies at t = 2 s are reported (`pytest -s`).
 
 Suspect on failure: flutter_circuit::model (do_step), flutter_physics::piezo::rectifier,
-or the harvester's Norton port (flutter_harvester::model, source_current).
-Cost: about 4 x 20 000 harvester steps on `fast`.
+the harvester's Norton port (flutter_harvester::model, source_current), or the
+monolithic rectifier (flutter_physics::coupled::system).
+Cost: about 4 x (40 000 co-simulated + 40 000 monolithic) harvester steps on `fast`.
 """
 
 import math
@@ -43,6 +50,14 @@ HARVESTER = os.environ.get("FLUTTER_HARVESTER_FAST_FMU", str(ROOT / "target" / "
 CIRCUIT = os.environ.get("FLUTTER_CIRCUIT_FMU", str(ROOT / "target" / "fmu" / "FlutterCircuit.fmu"))
 H = 1e-4
 T_END = 2.0
+# The harvester's internal step (`solver.time_step`) in both runs of the comparison
+# with the monolithic reference: two internal steps per communication step. At the
+# preset's (the internal step = h = 1e-4 s) the monolithic run itself moves by 2.2 %
+# when its step is halved (the beam and lattice near the flutter onset, common to
+# both runs); at 5e-5 s it is converged to the figures in docs/circuit-fmu.md.
+TIME_STEP = 5e-5
+# Stored energy at T_END, co-simulation against the monolithic run (issue 14).
+MONOLITHIC_TOLERANCE = 0.02
 CASES = [(15.0, 10e-6), (15.0, 100e-6), (17.0, 10e-6), (17.0, 100e-6)]
 
 
@@ -136,7 +151,7 @@ def monolithic(flow_speed, storage, time_step, t_end=T_END, step=0.01):
 @pytest.mark.parametrize("flow_speed,storage", CASES)
 def test_harvester_charges_storage_through_the_circuit_fmu(flow_speed, storage):
     assert os.path.exists(CIRCUIT), f"{CIRCUIT} is missing: build it with `cargo xtask fmu`"
-    rows, frequency, _, _ = cosimulate(flow_speed, storage)
+    rows, frequency, _, _ = cosimulate(flow_speed, storage, time_step=TIME_STEP)
     v_held, i_s, v_end, stored, harvested = rows.T
     case = f"{flow_speed} m/s, {storage * 1e6:g} uF"
     assert np.all(np.isfinite(rows)), f"{case}: non-finite outputs"
@@ -159,3 +174,15 @@ def test_harvester_charges_storage_through_the_circuit_fmu(flow_speed, storage):
     v_st = math.sqrt(2.0 * stored[-1] / storage)
     print(f"\n{case}: stored energy at t = {T_END} s: {stored[-1]:.6e} J (V_st = {v_st:.4f} V), "
           f"source work {work_end:.6e} J, frequency {frequency:.2f} Hz, max |V| {np.max(np.abs(v_end)):.3f} V")
+
+    reference = monolithic(flow_speed, storage, TIME_STEP)
+    difference = stored[-1] / reference["stored_energy"] - 1.0
+    print(f"{case}: monolithic stored energy {reference['stored_energy']:.6e} J, co-simulation {difference:+.3%}")
+    assert abs(difference) <= MONOLITHIC_TOLERANCE, (
+        f"{case}: co-simulated stored energy {stored[-1]:.6e} J is {difference:+.2%} off the monolithic "
+        f"{reference['stored_energy']:.6e} J (tolerance {MONOLITHIC_TOLERANCE:.0%}): the Norton port "
+        "(flutter_harvester::model source_current), flutter_circuit::model, or the monolithic rectifier "
+        "(flutter_physics::coupled::system)")
+    assert abs(reference["rectified_energy"] - reference["stored_energy"]) <= 1e-3 * reference["stored_energy"], (
+        f"{case}: monolithic bridge energy {reference['rectified_energy']:.6e} J, stored "
+        f"{reference['stored_energy']:.6e} J without a load (flutter_physics::coupled::harvester books)")

@@ -259,7 +259,7 @@ pub enum CircuitKind {
 /// A full-bridge rectifier of four identical diodes charging a storage capacitor with
 /// a load across it ([`crate::piezo::rectifier`]); the start values are the circuit
 /// FMU's.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RectifierConfig {
     /// The storage capacitor.
@@ -268,16 +268,6 @@ pub struct RectifierConfig {
     pub diode: DiodeConfig,
     /// The load on the storage.
     pub load: StorageLoadConfig,
-}
-
-impl Default for RectifierConfig {
-    fn default() -> Self {
-        Self {
-            storage: StorageConfig::default(),
-            diode: DiodeConfig::default(),
-            load: StorageLoadConfig::default(),
-        }
-    }
 }
 
 impl RectifierConfig {

@@ -960,7 +960,8 @@ fn configured_circuit(config: &HarvesterConfig, patch: Option<&Patch>) -> Result
     if !(r.storage.capacitance > 0.0 && r.storage.capacitance.is_finite()) {
         return bad("`storage.capacitance` must be positive");
     }
-    if r.load.kind == StorageLoadKind::Threshold && !(r.load.v_off < r.load.v_on) {
+    let ordered = r.load.v_off.partial_cmp(&r.load.v_on) == Some(std::cmp::Ordering::Less);
+    if r.load.kind == StorageLoadKind::Threshold && !ordered {
         return bad("`load.v_off` must be below `load.v_on`");
     }
     let bridge = r.rectifier(patch.capacitance, c.internal_resistance);
