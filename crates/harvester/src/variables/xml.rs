@@ -2,11 +2,9 @@
 //! [`fmi2_slave::description::ModelDescription`], written by the FMI layer's one
 //! writer.
 
-use fmi2_slave::description::{EnumType, ModelDescription, ScalarVariable, Type, Unit};
+use fmi2_slave::description::{ModelDescription, ScalarVariable, Type, Unit};
 
-use super::{
-    Access, CURVATURE, DAMPING_MODEL, END_CONDITION, SPANWISE_SPACING, VARIABLES, Variable, Variant,
-};
+use super::{Access, ENUMERATIONS, VARIABLES, Variable, Variant};
 
 /// The log categories declared in the model description: the FMI layer's.
 pub use fmi2_slave::LOG_CATEGORIES;
@@ -21,18 +19,15 @@ pub static UNITS: &[Unit] = &[
     Unit { name: "kg/m3", base: [1, -3, 0, 0], display: &[] },
     Unit { name: "Pa", base: [1, -1, -2, 0], display: &[("GPa", 1e-9)] },
     Unit { name: "N", base: [1, 1, -2, 0], display: &[("mN", 1e3)] },
-    Unit { name: "J", base: [1, 2, -2, 0], display: &[("mJ", 1e3)] },
+    Unit { name: "J", base: [1, 2, -2, 0], display: &[("mJ", 1e3), ("uJ", 1e6)] },
     Unit { name: "W", base: [1, 2, -3, 0], display: &[("mW", 1e3), ("uW", 1e6)] },
     Unit { name: "V", base: [1, 2, -3, -1], display: &[] },
     Unit { name: "A", base: [0, 0, 0, 1], display: &[("uA", 1e6)] },
-    Unit { name: "F", base: [-1, -2, 4, 2], display: &[("nF", 1e9)] },
+    Unit { name: "F", base: [-1, -2, 4, 2], display: &[("nF", 1e9), ("uF", 1e6)] },
     Unit { name: "Ohm", base: [1, 2, -3, -2], display: &[("kOhm", 1e-3), ("MOhm", 1e-6)] },
     Unit { name: "V/m", base: [1, 1, -3, -1], display: &[] },
     Unit { name: "F/m", base: [-1, -3, 4, 2], display: &[("pF/m", 1e12)] },
 ];
-
-/// The enumeration types of the table.
-static ENUMERATIONS: &[&EnumType] = &[&END_CONDITION, &SPANWISE_SPACING, &CURVATURE, &DAMPING_MODEL];
 
 impl Variant {
     /// The whole `modelDescription.xml` of this FMU.

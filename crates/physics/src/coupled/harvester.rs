@@ -42,7 +42,7 @@ use crate::beam::linalg::{BorderedBandMatrix, SingularMatrix, SystemMatrix};
 use crate::beam::model::BeamModel;
 use crate::beam::section::SectionError;
 use crate::beam::static_solver::{self, StaticError, StaticSettings};
-use crate::config::HarvesterConfig;
+use crate::config::{CircuitKind, HarvesterConfig, StorageLoadKind};
 use crate::piezo::circuit::{Circuit, CircuitOutputs};
 use crate::piezo::patch::Patch;
 
@@ -188,6 +188,13 @@ pub struct Snapshot {
     pub source_current: f64,
     /// Terminal voltage, power and currents of the circuit.
     pub circuit: CircuitOutputs,
+    /// Storage voltage V_st of the rectifier \[V\] (0 for the other circuits).
+    pub storage_voltage: f64,
+    /// Energy in the rectifier's storage, C_st V_st²/2 \[J\] (0 for the other circuits).
+    pub stored_energy: f64,
+    /// Energy the rectifier's bridge delivered to the storage node since the start,
+    /// ∫ V_st i_dc dt \[J\] ([`HarvesterState::rectified_energy`]).
+    pub rectified_energy: f64,
     /// Total aerodynamic force in z \[N\] (lift, on the full span).
     pub lift: f64,
     /// Largest absolute axial strain in the PVDF \[-\].
@@ -216,6 +223,12 @@ pub struct HarvesterState {
     pub jacobian: Option<InterfaceJacobian>,
     /// The last step converged slowly: rebuild the Jacobian at the next step.
     pub jacobian_stale: bool,
+    /// The rectifier's storage load is connected (decided at the end of each step
+    /// from the new V_st, held over the next; always true for a resistive load).
+    pub load_on: bool,
+    /// The energy the rectifier's bridge delivered to the storage node (storage and
+    /// load) since the start, ∫ V_st i_dc dt \[J\], trapezoidal over the steps.
+    pub rectified_energy: f64,
 }
 
 /// The finite-difference Jacobian J_R = ∂F̃/∂F − I of the coupling's interface
@@ -277,10 +290,14 @@ impl Harvester {
             .map_err(HarvesterError::InitialDeflection)?
             .q;
         let n = beam.dim();
+        let circuit = configured_circuit(config, patch.as_ref())?;
         let mut q = q0;
         if let Some(p) = &patch {
             let vp = p.voltage(&beam, &q);
             q.push(vp / VOLT); // ξ = Q/(C^S·1 V) with Q = C^S V_p
+        }
+        if let Circuit::Rectifier { .. } = circuit {
+            q.push(config.circuit.rectifier.storage.initial_voltage / VOLT); // η = V_st/(1 V)
         }
         let dim = q.len();
         let structure = State { t: 0.0, q, v: vec![0.0; dim], a: vec![0.0; dim] };
@@ -297,11 +314,13 @@ impl Harvester {
             source_current: 0.0,
             jacobian: None,
             jacobian_stale: false,
+            load_on: if let Circuit::Rectifier { load_on, .. } = circuit { load_on } else { true },
+            rectified_energy: 0.0,
         };
         let ws = Workspace::new(&HarvesterSystem {
             beam: &beam,
             patch: patch.as_ref(),
-            circuit: Circuit::Resistive { load: 1.0, leakage: 1.0 },
+            circuit,
             aero: &state.aero_force,
             force_scale,
             time_scale: s.time_step,
@@ -418,6 +437,17 @@ impl Harvester {
         Circuit::Resistive { load, leakage: self.config.circuit.internal_resistance }
     }
 
+    /// The rectifier of the configuration (`circuit.kind = rectifier`), with the
+    /// load switch of the current state; `None` for the other circuits.
+    pub fn rectifier(&self) -> Option<Circuit> {
+        match configured_circuit(&self.config, self.patch.as_ref()) {
+            Ok(Circuit::Rectifier { bridge, .. }) => {
+                Some(Circuit::Rectifier { bridge, load_on: self.state.load_on })
+            }
+            _ => None,
+        }
+    }
+
     /// The monolithic beam + charge system with the circuit `circuit` and the
     /// current aerodynamic load (what a step integrates, for analysis and tests).
     pub fn system(&self, circuit: Circuit) -> HarvesterSystem<'_> {
@@ -435,7 +465,8 @@ impl Harvester {
     /// state (the charge's "acceleration" is an integrator variable: 0).
     fn consistent_acceleration(&self) -> Result<Vec<f64>, HarvesterError> {
         let s = &self.state.structure;
-        let sys = self.system(self.resistive(self.config.circuit.load_resistance));
+        let circuit = self.rectifier().unwrap_or(self.resistive(self.config.circuit.load_resistance));
+        let sys = self.system(circuit);
         let dim = sys.dim();
         let n = self.beam.dim();
         let (mut fi, mut fe) = (vec![0.0; dim], vec![0.0; dim]);
@@ -482,11 +513,20 @@ impl Harvester {
     /// the charge starts at C^S (V + V_p(e_n)), what the imposed voltage puts on the
     /// capacitance (without this the generalised-α blend would mix the previous
     /// step's voltage into this step's electric force).
+    ///
+    /// With the rectifier the load switch is the state's (`HarvesterState::load_on`),
+    /// whatever `inputs` says; after the step it is decided from the new V_st and the
+    /// bridge's delivered energy is accumulated.
     pub fn step(&mut self, inputs: &StepInputs, dt: f64) -> Result<StepReport, HarvesterError> {
         let n = self.beam.dim();
+        let inputs = &StepInputs { circuit: self.with_load_switch(inputs.circuit), ..*inputs };
         let unheld = self.hold_terminal_voltage(inputs.circuit);
         let v_p = self.induced_voltage();
+        let v_st_before = self.terminal_and_storage_voltage(inputs.circuit).1;
         let result = self.step_halving(inputs, dt, 0);
+        if result.is_ok() {
+            self.after_rectifier_step(inputs.circuit, v_st_before, dt);
+        }
         match (&result, unheld) {
             (Ok(_), Some(_)) => {
                 let c_s = self.patch.as_ref().map_or(0.0, |p| p.capacitance);
@@ -496,6 +536,50 @@ impl Harvester {
             (_, None) => {}
         }
         result
+    }
+
+    /// The rectifier circuit with the state's load switch (other circuits unchanged).
+    fn with_load_switch(&self, circuit: Circuit) -> Circuit {
+        match circuit {
+            Circuit::Rectifier { bridge, .. } => Circuit::Rectifier { bridge, load_on: self.state.load_on },
+            other => other,
+        }
+    }
+
+    /// The terminal voltage Q/C^S − V_p and the storage voltage of the current state
+    /// (0 without a patch; V_st = 0 without the rectifier).
+    fn terminal_and_storage_voltage(&self, circuit: Circuit) -> (f64, f64) {
+        let n = self.beam.dim();
+        let q = &self.state.structure.q;
+        let v = if self.patch.is_some() { q[n] * VOLT - self.induced_voltage() } else { 0.0 };
+        let v_st = match circuit {
+            Circuit::Rectifier { .. } if q.len() == n + 2 => q[n + 1] * VOLT,
+            _ => 0.0,
+        };
+        (v, v_st)
+    }
+
+    /// After a successful step with the rectifier from the storage voltage
+    /// `v_st_before`: the bridge's delivered energy and the load switch from the new
+    /// V_st.
+    ///
+    /// The energy is the charge the bridge delivered over the step by the storage
+    /// equation, ΔQ = C_st ΔV_st + Δt G_L V̄_st, at the step-mean storage voltage
+    /// V̄_st = (V_st,n + V_st,n+1)/2: second order like ∫ V_st i_dc dt (V_st is smooth),
+    /// and it keeps the storage's books exactly (Σ V̄_st ΔQ = ΔE(C_st) + the trapezoidal
+    /// load energy). Not the trapezoid of V_st i_dc at the step ends: i_dc is an
+    /// exponential of the terminal voltage, whose end-of-step values ring after each
+    /// conduction onset (the scheme's stiff-mode factor −ρ∞ per step, the patch
+    /// clamped through C^S/g ≈ 2e-5 s ≪ Δt), which biased that trapezoid by 2 % at
+    /// Δt = 1e-4 s (17 m/s, 10 µF).
+    fn after_rectifier_step(&mut self, circuit: Circuit, v_st_before: f64, dt: f64) {
+        let Circuit::Rectifier { bridge, load_on } = circuit else { return };
+        let (_, v_st) = self.terminal_and_storage_voltage(circuit);
+        let mean = 0.5 * (v_st_before + v_st);
+        let charge =
+            bridge.storage_capacitance * (v_st - v_st_before) + dt * bridge.load.conductance(load_on) * mean;
+        self.state.rectified_energy += mean * charge;
+        self.state.load_on = bridge.load.switch(self.state.load_on, v_st);
     }
 
     /// V_p(e) \[V\] of the current state (0 without a patch).
@@ -815,10 +899,16 @@ impl Harvester {
             ),
             None => (0.0, 0.0, 1.0, 0.0),
         };
+        let circuit = self.with_load_switch(circuit);
+        let (_, v_st) = self.terminal_and_storage_voltage(circuit);
         let circuit_out = if self.patch.is_some() {
-            circuit.outputs(charge, vp, c_s, self.state.source_current)
+            circuit.outputs(charge, vp, c_s, self.state.source_current, v_st)
         } else {
             CircuitOutputs::default()
+        };
+        let c_st = match circuit {
+            Circuit::Rectifier { bridge, .. } => bridge.storage_capacitance,
+            _ => 0.0,
         };
         Snapshot {
             time: s.t,
@@ -828,15 +918,21 @@ impl Harvester {
             induced_voltage: vp,
             source_current: self.state.source_current,
             circuit: circuit_out,
+            storage_voltage: v_st,
+            stored_energy: 0.5 * c_st * v_st * v_st,
+            rectified_energy: self.state.rectified_energy,
             lift: self.state.lift,
             piezo_strain_max: strain,
         }
     }
 
     /// The charge row alone with the beam held in its current shape ([`HeldBeam`]);
-    /// `None` without a patch.
+    /// `None` without a patch or with the rectifier (two electric unknowns).
     pub fn held_beam(&self, circuit: Circuit) -> Option<HeldBeam<'_>> {
         self.patch.as_ref()?;
+        if let Circuit::Rectifier { .. } = circuit {
+            return None;
+        }
         Some(HeldBeam { system: self.system(circuit), e: &self.state.structure.q[..self.beam.dim()] })
     }
 
@@ -855,6 +951,35 @@ impl Harvester {
         let n = self.beam.dim();
         self.beam.kinetic_energy(&s.v[..n]) + self.beam.strain_energy(&s.q[..n])
     }
+}
+
+/// The internal circuit the configuration selects when it is not the Norton port:
+/// the rectifier of `circuit.rectifier` (`circuit.kind = rectifier`; its load starts
+/// connected if V_st(0) is above `load.v_on`, or for a resistive load), or the load R ∥ r.
+fn configured_circuit(config: &HarvesterConfig, patch: Option<&Patch>) -> Result<Circuit, HarvesterError> {
+    let c = &config.circuit;
+    let resistive = Circuit::Resistive { load: c.load_resistance, leakage: c.internal_resistance };
+    if c.kind != CircuitKind::Rectifier {
+        return Ok(resistive);
+    }
+    let bad = |s: &str| Err(HarvesterError::Config(s.to_owned()));
+    if c.external {
+        return bad("`circuit.kind` = rectifier and `circuit.external` = true: choose one");
+    }
+    let Some(patch) = patch else {
+        return bad("`circuit.kind` = rectifier needs a patch (`patch.length` > 0)");
+    };
+    let r = &c.rectifier;
+    if !(r.storage.capacitance > 0.0 && r.storage.capacitance.is_finite()) {
+        return bad("`storage.capacitance` must be positive");
+    }
+    let ordered = r.load.v_off.partial_cmp(&r.load.v_on) == Some(std::cmp::Ordering::Less);
+    if r.load.kind == StorageLoadKind::Threshold && !ordered {
+        return bad("`load.v_off` must be below `load.v_on`");
+    }
+    let bridge = r.rectifier(patch.capacitance, c.internal_resistance);
+    let load_on = bridge.load.switch(false, r.storage.initial_voltage);
+    Ok(Circuit::Rectifier { bridge, load_on })
 }
 
 /// The input checks of a step: Δt > 0 and U ≥ 0, both finite.
@@ -1064,6 +1189,108 @@ mod tests {
         assert!(
             (charge - expected).abs() <= 1e-12 * c_s * vp_max,
             "coupled::harvester: Σ i_s Δt = {charge:e} C, −C^S ΔV_p = {expected:e} C"
+        );
+    }
+
+    /// Where the energy of a run with the rectifier goes, per step.
+    #[derive(Debug, Default)]
+    struct RectifierBooks {
+        source_work: f64,
+        stored: f64,
+        leakage: f64,
+        diodes: f64,
+        load: f64,
+        rectified: f64,
+        rectified_trapezoid: f64,
+        storage_voltage: f64,
+        max_newton: usize,
+    }
+
+    /// The beam in vacuum released from 1 cm at the tip, the rectifier charging 100 nF
+    /// into 1 MΩ, `steps` steps of `dt`: the source work Σ ½(V_n + V_{n+1})·(−C^S ΔV_p)
+    /// (the source's exact charge per step at the trapezoidal voltage) and the
+    /// trapezoidal integrals of the dissipated powers.
+    fn rectifier_books(dt: f64, steps: usize) -> RectifierBooks {
+        let mut cfg = HarvesterConfig::paper_default();
+        cfg.fluid.density = 0.0;
+        cfg.beam.elements = 6;
+        cfg.excitation.force = 0.0;
+        cfg.initial.tip_deflection = 0.01;
+        cfg.solver.time_step = dt;
+        cfg.circuit.kind = CircuitKind::Rectifier;
+        cfg.circuit.rectifier.storage.capacitance = 100e-9;
+        cfg.circuit.rectifier.load.resistance = 1e6;
+        let mut h = Harvester::new(&cfg).unwrap();
+        let c_s = h.patch().unwrap().capacitance;
+        let c_st = cfg.circuit.rectifier.storage.capacitance;
+        let r = cfg.circuit.internal_resistance;
+        let circuit = h.rectifier().expect("coupled::harvester: the rectifier is configured");
+        let inputs = StepInputs { flow_speed: 0.0, circuit };
+        let powers = |h: &Harvester| {
+            let s = h.snapshot(circuit);
+            let p = h.rectifier().unwrap().storage_powers(s.circuit.voltage, s.storage_voltage);
+            (s, p)
+        };
+        let (mut s0, mut p0) = powers(&h);
+        let energy = |s: &Snapshot| 0.5 * c_s * s.circuit.voltage.powi(2) + s.stored_energy;
+        let first = energy(&s0);
+        let mut b = RectifierBooks::default();
+        for _ in 0..steps {
+            let report = h.step(&inputs, dt).unwrap();
+            b.max_newton = b.max_newton.max(report.newton_iterations);
+            let (s1, p1) = powers(&h);
+            let (v0, v1) = (s0.circuit.voltage, s1.circuit.voltage);
+            b.source_work += 0.5 * (v0 + v1) * (-c_s * (s1.induced_voltage - s0.induced_voltage));
+            b.leakage += 0.5 * (v0 * v0 + v1 * v1) / r * dt;
+            b.diodes += 0.5 * (p0.diodes + p1.diodes) * dt;
+            b.load += 0.5 * (p0.load + p1.load) * dt;
+            b.rectified_trapezoid += 0.5 * (p0.rectified + p1.rectified) * dt;
+            (s0, p0) = (s1, p1);
+        }
+        b.stored = energy(&s0) - first;
+        b.rectified = s0.rectified_energy;
+        b.storage_voltage = s0.storage_voltage;
+        assert!((s0.stored_energy - 0.5 * c_st * b.storage_voltage.powi(2)).abs() < 1e-20);
+        b
+    }
+
+    /// The monolithic rectifier's energy balance over 0.1 s (three periods of the
+    /// beam's first mode): source work = ΔE(C^S, C_st) + leakage + diodes + load.
+    /// Reference: Kirchhoff's laws of the circuit (`piezo::rectifier` module docs,
+    /// Energy), V i_s = d(½C^S V²)/dt + V²/r + V i_b, V i_b = V_st i_dc + P_diodes,
+    /// V_st i_dc = d(½C_st V_st²)/dt + G_L V_st². The generalised-α scheme and the
+    /// trapezoidal books satisfy it to their second-order discretisation error only:
+    /// tolerance 1e-4 of the source work at Δt = 1e-4 s (measured 3.5e-5, of which
+    /// the diodes took 55 %), and halving Δt must divide the error by at least 3
+    /// (measured 4.0). Also: the bridge's delivered energy (`rectified_energy`, from the
+    /// storage equation) against the trapezoid of V_st i_dc at the step ends (both
+    /// second order here, where the beam moves slowly), 1e-4 (measured 5e-5). At
+    /// most 10 Newton iterations per step (measured 3).
+    #[test]
+    fn rectifier_energy_balance() {
+        let coarse = rectifier_books(1e-4, 1000);
+        let fine = rectifier_books(5e-5, 2000);
+        let imbalance = |b: &RectifierBooks| b.source_work - b.stored - b.leakage - b.diodes - b.load;
+        assert!(coarse.storage_voltage > 0.2, "coupled::harvester: the storage did not charge: {coarse:?}");
+        assert!(coarse.max_newton <= 10, "coupled::harvester: Newton iterations per step: {coarse:?}");
+        assert!(coarse.diodes > 0.0 && coarse.load > 0.0, "coupled::harvester: {coarse:?}");
+        assert!(
+            imbalance(&coarse).abs() <= 1e-4 * coarse.source_work,
+            "coupled::harvester / coupled::system (rectifier rows): energy imbalance {:e} J of {:e} J: {coarse:?}",
+            imbalance(&coarse),
+            coarse.source_work
+        );
+        assert!(
+            3.0 * imbalance(&fine).abs() <= imbalance(&coarse).abs(),
+            "coupled::harvester: the imbalance is not second order in the step: {:e} J at 5e-5 s, {:e} J at 1e-4 s",
+            imbalance(&fine),
+            imbalance(&coarse)
+        );
+        assert!(
+            (coarse.rectified - coarse.rectified_trapezoid).abs() <= 1e-4 * coarse.rectified,
+            "coupled::harvester: the bridge delivered {:e} J (rectified_energy), trapezoid of V_st i_dc {:e} J",
+            coarse.rectified,
+            coarse.rectified_trapezoid
         );
     }
 }
