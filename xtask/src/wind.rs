@@ -3,6 +3,7 @@
 //! fixed communication step, `flow_speed` set before every `fmi2DoStep` to the
 //! record's value at the step's start. Prints how far the run got (the first discard,
 //! if any), the RMS voltage and the energy into the load; writes the trace as CSV.
+//! With `--retry` it is a master that retries a discarded step in halves.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -35,6 +36,11 @@ pub struct WindArgs {
     /// Communication step [s].
     #[arg(long, default_value_t = 1e-3)]
     pub step: f64,
+    /// Retry a discarded step as two steps of half its length, recursively down to
+    /// step / 2^retry (a discard leaves the FMU at the step's start); 0: stop at the
+    /// first discard, as a master that does not retry.
+    #[arg(long, default_value_t = 0)]
+    pub retry: u32,
     /// Output directory for wind-<preset>-<record>.csv (default: target/wind).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -87,14 +93,13 @@ pub fn run(args: &WindArgs) -> Result<(), String> {
     let mut rows: Vec<[f64; 5]> = Vec::new();
     let n = (args.duration / args.step).round() as u64;
     let clock = Instant::now();
-    let (mut t, mut discard) = (0.0, None);
+    let (mut t, mut discard, mut retried) = (0.0, None, 0);
     for k in 0..n {
         let u = record.at(t);
         slave.set_real(&[vr("flow_speed")], &[u])?;
         let t_next = (k + 1) as f64 * args.step;
-        if slave.do_step(t, t_next - t)? == FMI2_DISCARD {
-            let log: Vec<String> = slave.take_log().into_iter().map(|l| l.2).collect();
-            discard = Some(log.join("; "));
+        if let Err(message) = step_with_retries(&mut slave, t, t_next - t, args.retry, &mut retried)? {
+            discard = Some(message);
             break;
         }
         t = t_next;
@@ -112,7 +117,7 @@ pub fn run(args: &WindArgs) -> Result<(), String> {
     let rms_voltage = (rows.iter().map(|r| r[3] * r[3]).sum::<f64>() / rows.len().max(1) as f64).sqrt();
     let energy: f64 = rows.iter().map(|r| r[4] * args.step).sum();
     println!(
-        "{} | {} | reached {t:.3} s of {} s | {} | RMS voltage {rms_voltage:.3} V | energy {:.4} mJ | \
+        "{} | {} | reached {t:.3} s of {} s | {} | {retried} steps retried | RMS voltage {rms_voltage:.3} V | energy {:.4} mJ | \
          outputs finite: {finite} | {wall:.1} s wall",
         args.preset,
         args.record,
@@ -122,6 +127,30 @@ pub fn run(args: &WindArgs) -> Result<(), String> {
     );
     println!("wrote {}", csv.display());
     Ok(())
+}
+
+/// One communication step from `t` to `t + h`; a discarded one is retried as two
+/// halves, `depth` times at the most (`retried` counts the retries). Ok(Err(message)):
+/// still discarded at the smallest step (the FMU is then at the failed step's start).
+fn step_with_retries(
+    slave: &mut fmi2_host::import::Slave<'_>,
+    t: f64,
+    h: f64,
+    depth: u32,
+    retried: &mut usize,
+) -> Result<Result<(), String>, String> {
+    if slave.do_step(t, h)? != FMI2_DISCARD {
+        return Ok(Ok(()));
+    }
+    let log: Vec<String> = slave.take_log().into_iter().map(|l| l.2).collect();
+    if depth == 0 {
+        return Ok(Err(log.join("; ")));
+    }
+    *retried += 1;
+    if let Err(m) = step_with_retries(slave, t, 0.5 * h, depth - 1, retried)? {
+        return Ok(Err(m));
+    }
+    step_with_retries(slave, t + 0.5 * h, 0.5 * h, depth - 1, retried)
 }
 
 fn write_csv(path: &std::path::Path, rows: &[[f64; 5]]) -> Result<(), String> {
