@@ -30,10 +30,10 @@ pub struct WindArgs {
     /// Seed of the turbulence's phases.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Simulated time [s] (at most the record's length).
+    /// Simulated time in seconds (at most the record's length).
     #[arg(long, default_value_t = 60.0)]
     pub duration: f64,
-    /// Communication step [s].
+    /// Communication step in seconds.
     #[arg(long, default_value_t = 1e-3)]
     pub step: f64,
     /// Retry a discarded step as two steps of half its length, recursively down to
@@ -41,7 +41,7 @@ pub struct WindArgs {
     /// first discard, as a master that does not retry.
     #[arg(long, default_value_t = 0)]
     pub retry: u32,
-    /// Output directory for wind-<preset>-<record>.csv (default: target/wind).
+    /// Output directory for `wind-PRESET-RECORD.csv` (default: target/wind).
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
