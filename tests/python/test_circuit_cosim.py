@@ -24,16 +24,20 @@ the code under test):
 - the storage charged, and no more than the source's work went into it;
 - issue 14's reference: the stored energy at t = 2 s within 2 % of the monolithic run,
   the same rectifier and storage inside the harvester (`circuit.kind = rectifier`,
-  solved with the beam by generalised-alpha Newton) at the same internal step (its
-  own step convergence, halving `solver.time_step`, is measured in
-  docs/circuit-fmu.md), and the monolithic run's books: without a load the bridge's
-  delivered energy equals the stored energy, tolerance 1e-3.
+  solved with the beam by generalised-alpha Newton) at the same internal step, and
+  the monolithic run's books: without a load the bridge's delivered energy equals the
+  stored energy, tolerance 1e-3. Measured: -0.008 % in all four cases. This checks
+  the coupling (port, circuit FMU, master), not the harvester's own step, which both
+  runs share: halving `solver.time_step` from 5e-5 s moves the monolithic stored
+  energy by -0.96 % (15 m/s) and -0.35 % (17 m/s) (docs/circuit-fmu.md, "The
+  monolithic reference").
 The stored energies at t = 2 s are reported (`pytest -s`).
 
 Suspect on failure: flutter_circuit::model (do_step), flutter_physics::piezo::rectifier,
 the harvester's Norton port (flutter_harvester::model, source_current), or the
 monolithic rectifier (flutter_physics::coupled::system).
-Cost: about 4 x (40 000 co-simulated + 40 000 monolithic) harvester steps on `fast`.
+Cost: 4 x (80 000 co-simulated + 40 000 monolithic) internal harvester steps on
+`fast`; 795 s of wall time on a shared 2-core machine.
 """
 
 import math
@@ -53,8 +57,9 @@ T_END = 2.0
 # The harvester's internal step (`solver.time_step`) in both runs of the comparison
 # with the monolithic reference: two internal steps per communication step. At the
 # preset's (the internal step = h = 1e-4 s) the monolithic run itself moves by 2.2 %
-# when its step is halved (the beam and lattice near the flutter onset, common to
-# both runs); at 5e-5 s it is converged to the figures in docs/circuit-fmu.md.
+# (15 m/s) when its step is halved (the beam and lattice near the flutter onset,
+# common to both runs; the internal 1 MOhm load moves by 2.05 %); from 5e-5 s by
+# 0.96 %, an estimated 1.7 % above the limit (docs/circuit-fmu.md).
 TIME_STEP = 5e-5
 # Stored energy at T_END, co-simulation against the monolithic run (issue 14).
 MONOLITHIC_TOLERANCE = 0.02
