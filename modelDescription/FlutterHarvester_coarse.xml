@@ -139,11 +139,11 @@
       <Real unit="V"/>
     </ScalarVariable>
     <!-- index 7 -->
-    <ScalarVariable name="current" valueReference="13" description="current through the load R; with the Norton port (circuit.external) the source_current" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="current" valueReference="13" description="current through the load R; with the Norton port (circuit.external) the source_current; with circuit.kind = rectifier the current into the bridge" causality="output" variability="continuous" initial="calculated">
       <Real unit="A" displayUnit="uA" nominal="1e-5"/>
     </ScalarVariable>
     <!-- index 8 -->
-    <ScalarVariable name="power" valueReference="14" description="electric power delivered to the load, or by the Norton source to the circuit (voltage * current)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="power" valueReference="14" description="electric power delivered to the load, by the Norton source to the circuit, or into the rectifier&apos;s bridge (voltage * current)" causality="output" variability="continuous" initial="calculated">
       <Real unit="W" displayUnit="uW" nominal="1e-4"/>
     </ScalarVariable>
     <!-- index 9 -->
@@ -187,7 +187,7 @@
       <Real unit="J" displayUnit="uJ" nominal="1e-5"/>
     </ScalarVariable>
     <!-- index 19 -->
-    <ScalarVariable name="rectified_energy" valueReference="25" description="circuit.kind = rectifier: energy the bridge delivered to the storage node (storage + load) since the start, integral of V_st * i_dc (trapezoidal over the internal steps; the circuit FMU&apos;s harvested_energy)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="rectified_energy" valueReference="25" description="circuit.kind = rectifier: energy the bridge delivered to the storage node (storage + load) since the start, integral of V_st * i_dc (per internal step: the step-mean V_st times the charge the storage equation says the bridge delivered; the circuit FMU&apos;s harvested_energy)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J" displayUnit="uJ" nominal="1e-5"/>
     </ScalarVariable>
     <!-- index 20 -->

@@ -437,7 +437,7 @@ pub static VARIABLES: &[Variable] = &[
         13,
         "current",
         Some("A"),
-        "current through the load R; with the Norton port (circuit.external) the source_current",
+        "current through the load R; with the Norton port (circuit.external) the source_current; with circuit.kind = rectifier the current into the bridge",
         current,
         depends on ["load_resistance"]
     )
@@ -447,7 +447,7 @@ pub static VARIABLES: &[Variable] = &[
         14,
         "power",
         Some("W"),
-        "electric power delivered to the load, or by the Norton source to the circuit (voltage * current)",
+        "electric power delivered to the load, by the Norton source to the circuit, or into the rectifier's bridge (voltage * current)",
         power,
         depends on ["load_resistance", "terminal_voltage"]
     )
@@ -544,7 +544,7 @@ pub static VARIABLES: &[Variable] = &[
         25,
         "rectified_energy",
         Some("J"),
-        "circuit.kind = rectifier: energy the bridge delivered to the storage node (storage + load) since the start, integral of V_st * i_dc (trapezoidal over the internal steps; the circuit FMU's harvested_energy)",
+        "circuit.kind = rectifier: energy the bridge delivered to the storage node (storage + load) since the start, integral of V_st * i_dc (per internal step: the step-mean V_st times the charge the storage equation says the bridge delivered; the circuit FMU's harvested_energy)",
         rectified_energy,
         depends on []
     )

@@ -154,6 +154,32 @@ continues from a saved state bit-identically.</p>
 </section>
 "#;
 
+/// The internal rectifier (docs/circuit-fmu.md, "The monolithic reference", is the long
+/// form, with the measurements).
+const RECTIFIER: &str = r#"<section id="rectifier">
+<h2>The internal rectifier (<code>circuit.kind</code> = rectifier)</h2>
+<p>Instead of the load resistance, the patch can feed a full-bridge rectifier of four
+Shockley diodes (<code>diode.*</code>; start values: Nexperia's RB520S30 Schottky model)
+charging a storage capacitor (<code>storage.capacitance</code>, from
+<code>storage.initial_voltage</code>) with a load across it (<code>load.kind</code>:
+<code>load.resistance</code>, or <code>load.on_resistance</code> switched on above
+<code>load.v_on</code> and off below <code>load.v_off</code>, decided at the end of each
+internal step). These are the circuit FMU's (FlutterCircuit) circuit, names and start
+values; here it is solved with the beam and the patch in every internal step (the
+storage voltage is a further unknown of the same Newton iteration), without a port.
+Leave <code>circuit.external</code> false; the inputs <code>load_resistance</code> and
+<code>terminal_voltage</code> are then unused.</p>
+<p>Outputs: <code>storage_voltage</code>, <code>stored_energy</code>
+(<i>C</i><sub>st</sub> <i>V</i><sub>st</sub><sup>2</sup>/2) and
+<code>rectified_energy</code> (what the bridge delivered to the storage and the load);
+<code>voltage</code> is the patch's terminal voltage, <code>current</code> the current
+into the bridge, <code>power</code> their product and <code>harvested_energy</code> its
+time integral. The stored energy depends on <code>solver.time_step</code> like the rest
+of the model: on <code>fast</code>, 10 &micro;F charged for 2 s at 15 m/s, halving the
+step from 1e-4 s to 5e-5 s changes it by 2.2 %, from 5e-5 s to 2.5e-5 s by 1.0 %.</p>
+</section>
+"#;
+
 const VALIDITY: &str = r#"<h2>Validity limits</h2>
 <ul>
 <li>Flow speed 0&ndash;100 m/s (incompressible, attached-flow potential aerodynamics: the
@@ -202,6 +228,8 @@ pub fn documentation_html() -> String {
     s += &enumerations();
     s += "\n";
     s += PORT;
+    s += "\n";
+    s += RECTIFIER;
     s += "\n";
     s += VALIDITY;
     s += "\n";

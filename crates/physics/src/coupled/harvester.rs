@@ -224,7 +224,9 @@ pub struct HarvesterState {
     /// from the new V_st, held over the next; always true for a resistive load).
     pub load_on: bool,
     /// The energy the rectifier's bridge delivered to the storage node (storage and
-    /// load) since the start, ∫ V_st i_dc dt \[J\], trapezoidal over the steps.
+    /// load) since the start, ∫ V_st i_dc dt \[J\]: per step the step-mean V_st times
+    /// the charge the storage equation says the bridge delivered
+    /// (`Harvester::after_rectifier_step`).
     pub rectified_energy: f64,
 }
 
