@@ -26,6 +26,7 @@
 mod common;
 
 use flutter_harvester::variables::{self, Causality, VARIABLES, vr};
+use flutter_physics::wind::SplitMix64;
 use fmi2_host::import::{Fmu, FmuState, Slave};
 use fmi2_slave::types::*;
 
@@ -40,20 +41,6 @@ const MAX_DEPTH: u32 = 5;
 /// Requests given up in a row before the master stops.
 const MAX_GIVEN_UP: usize = 3;
 
-/// splitmix64 (Steele, Lea, Flood, "Fast splittable pseudorandom number
-/// generators", OOPSLA 2014): uniform numbers in [0, 1) from a fixed seed.
-struct Rng(u64);
-
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// One communication step the master asks for: the flow speed \[m/s\] set before it
 /// and its length h \[s\].
 #[derive(Clone, Copy, Debug)]
@@ -63,7 +50,7 @@ struct Request {
 }
 
 fn schedule(seed: u64) -> Vec<Request> {
-    let mut rng = Rng(seed);
+    let mut rng = SplitMix64(seed);
     let mut t = 0.0;
     let mut out = Vec::new();
     while t < DURATION {

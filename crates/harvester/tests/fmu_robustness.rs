@@ -20,6 +20,7 @@ use std::path::PathBuf;
 
 use flutter_harvester::model::state;
 use flutter_harvester::variables::{self, VARIABLES, vr};
+use flutter_physics::wind::SplitMix64;
 use fmi2_host::import::{Fmu, FmuState, InstantiateArgs, Slave};
 use fmi2_slave::types::*;
 
@@ -318,24 +319,16 @@ fn try_restore(s: &mut Slave<'_>, bytes: &[u8]) -> (fmi2Status, String) {
     (status, message)
 }
 
-fn splitmix(x: &mut u64) -> u64 {
-    *x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    let mut z = *x;
-    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
-}
-
 #[test]
 fn corrupted_truncated_random_and_foreign_states_are_errors_not_crashes() {
     let (_unpacked, fmu) = load();
     let mut src = stepped(&fmu, "source", "coarse", 12.0, 20);
     let blob = blob_of(&mut src);
     let mut victim = stepped(&fmu, "victim", "coarse", 12.0, 3);
-    let mut rng = 0x5eed_u64;
+    let mut rng = SplitMix64(0x5eed);
     // Single bit flips: every header bit, and 400 random payload bits.
     let mut flips: Vec<usize> = (0..state::HEADER_LEN * 8).collect();
-    flips.extend((0..400).map(|_| (splitmix(&mut rng) % (blob.len() as u64 * 8)) as usize));
+    flips.extend((0..400).map(|_| (rng.next_u64() % (blob.len() as u64 * 8)) as usize));
     for bit in &flips {
         let mut bad = blob.clone();
         bad[bit / 8] ^= 1 << (bit % 8);
@@ -346,13 +339,13 @@ fn corrupted_truncated_random_and_foreign_states_are_errors_not_crashes() {
     }
     // Truncations, random bytes, another file.
     let mut cuts: Vec<usize> = (0..64).collect();
-    cuts.extend((0..100).map(|_| (splitmix(&mut rng) % blob.len() as u64) as usize));
+    cuts.extend((0..100).map(|_| (rng.next_u64() % blob.len() as u64) as usize));
     for n in cuts {
         assert_eq!(try_restore(&mut victim, &blob[..n]).0, FMI2_ERROR, "truncated to {n}");
         victim.reset_raw();
     }
     for len in [1, 27, 28, 29, 1000, blob.len()] {
-        let random: Vec<u8> = (0..len).map(|_| splitmix(&mut rng) as u8).collect();
+        let random: Vec<u8> = (0..len).map(|_| rng.next_u64() as u8).collect();
         assert_eq!(try_restore(&mut victim, &random).0, FMI2_ERROR, "{len} random bytes");
         victim.reset_raw();
     }
@@ -368,9 +361,9 @@ fn corrupted_truncated_random_and_foreign_states_are_errors_not_crashes() {
     let (mut errors, mut accepted) = (0, 0);
     for _ in 0..300 {
         let mut p = payload.clone();
-        for _ in 0..1 + splitmix(&mut rng) % 3 {
-            let i = (splitmix(&mut rng) % p.len() as u64) as usize;
-            p[i] = splitmix(&mut rng) as u8;
+        for _ in 0..1 + rng.next_u64() % 3 {
+            let i = (rng.next_u64() % p.len() as u64) as usize;
+            p[i] = rng.next_u64() as u8;
         }
         match try_restore(&mut victim, &state::seal(&p)) {
             (FMI2_OK, _) => {

@@ -175,11 +175,14 @@ fn piecewise_linear(points: &[(f64, f64)], cycles: usize, dt: f64) -> Record {
 }
 
 /// SplitMix64 (Steele, Lea & Flood 2014): a small generator whose sequence for a
-/// seed is fixed by its definition, so records do not change with a library version.
-struct SplitMix64(u64);
+/// seed is fixed by its definition, so records (and the tests' seeded schedules) do
+/// not change with a library version. The seed is the generator's initial state.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
-    fn next(&mut self) -> u64 {
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -188,8 +191,8 @@ impl SplitMix64 {
     }
 
     /// Uniform on [0, 1) with 53 random bits.
-    fn uniform(&mut self) -> f64 {
-        (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 }
 
@@ -202,9 +205,9 @@ mod tests {
         // The first outputs for seed 0 of the reference implementation
         // (prng.di.unimi.it/splitmix64.c, Vigna).
         let mut r = SplitMix64(0);
-        assert_eq!(r.next(), 0xe220_a839_7b1d_cdaf);
-        assert_eq!(r.next(), 0x6e78_9e6a_a1b9_65f4);
-        assert_eq!(r.next(), 0x06c4_5d18_8009_454f);
+        assert_eq!(r.next_u64(), 0xe220_a839_7b1d_cdaf);
+        assert_eq!(r.next_u64(), 0x6e78_9e6a_a1b9_65f4);
+        assert_eq!(r.next_u64(), 0x06c4_5d18_8009_454f);
     }
 
     #[test]
