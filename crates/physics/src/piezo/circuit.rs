@@ -292,15 +292,20 @@ mod tests {
 
     const C_S: f64 = 0.83e-9;
 
-    #[test]
-    fn derivatives_match_finite_differences() {
-        let bridge = Rectifier {
+    /// The paper patch's bridge: RB520S30 diodes, 10 µF storage, 10 MΩ load.
+    fn bridge() -> Rectifier {
+        Rectifier {
             patch_capacitance: C_S,
             internal_resistance: 4e8,
             storage_capacitance: 1e-5,
             diode: crate::piezo::rectifier::Diode::RB520S30,
             load: crate::piezo::rectifier::Load::Resistive { resistance: 1e7 },
-        };
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let bridge = bridge();
         // The rectifier at V = 0.9 V, V_st = 0.4 V: D1 and D4 forward biased by 0.25 V.
         for (c, q) in [
             (Circuit::Resistive { load: 1e6, leakage: 4e8 }, 2e-9),
@@ -338,13 +343,7 @@ mod tests {
     /// conductance in the row.
     #[test]
     fn storage_derivatives_match_finite_differences() {
-        let bridge = Rectifier {
-            patch_capacitance: C_S,
-            internal_resistance: 4e8,
-            storage_capacitance: 1e-5,
-            diode: crate::piezo::rectifier::Diode::RB520S30,
-            load: crate::piezo::rectifier::Load::Resistive { resistance: 1e7 },
-        };
+        let bridge = bridge();
         let c = Circuit::Rectifier { bridge, load_on: true };
         assert!(
             Circuit::Norton { terminal_voltage: 1.0 }.storage_residual(0.0, 0.0, C_S, 0.0, 0.0).is_none()
