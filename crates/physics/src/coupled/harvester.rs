@@ -45,6 +45,7 @@ use crate::beam::static_solver::{self, StaticError, StaticSettings};
 use crate::config::{CircuitKind, HarvesterConfig, StorageLoadKind};
 use crate::piezo::circuit::{Circuit, CircuitOutputs};
 use crate::piezo::patch::Patch;
+use crate::piezo::rectifier::Rectifier;
 
 use super::system::{HarvesterSystem, HeldBeam, VOLT};
 
@@ -265,6 +266,9 @@ pub struct Harvester {
     wake_policy: WakeInfluence,
     /// LU of `state.jacobian` (derived, rebuilt on restore).
     jacobian_lu: Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>>,
+    /// The configured rectifier (`circuit.kind = rectifier`), built and checked once
+    /// in [`Harvester::new`]; its load switch lives in the state.
+    bridge: Option<Rectifier>,
 }
 
 impl Harvester {
@@ -343,6 +347,7 @@ impl Harvester {
                 WakeInfluence::FrozenWithinStep
             },
             jacobian_lu: None,
+            bridge: if let Circuit::Rectifier { bridge, .. } = circuit { Some(bridge) } else { None },
         };
         h.state.structure.a = h.consistent_acceleration()?;
         Ok(h)
@@ -442,12 +447,7 @@ impl Harvester {
     /// The rectifier of the configuration (`circuit.kind = rectifier`), with the
     /// load switch of the current state; `None` for the other circuits.
     pub fn rectifier(&self) -> Option<Circuit> {
-        match configured_circuit(&self.config, self.patch.as_ref()) {
-            Ok(Circuit::Rectifier { bridge, .. }) => {
-                Some(Circuit::Rectifier { bridge, load_on: self.state.load_on })
-            }
-            _ => None,
-        }
+        self.bridge.map(|bridge| Circuit::Rectifier { bridge, load_on: self.state.load_on })
     }
 
     /// The monolithic beam + charge system with the circuit `circuit` and the
