@@ -33,7 +33,7 @@ pub struct Accuracy {
     pub rms_voltage: f64,
 }
 
-/// The presets' accuracy against `paper` at 17 m/s, as measured in README ("The fast
+/// The presets' accuracy against `paper` at 17 m/s, as measured in docs/performance.md ("The fast
 /// preset"; "Mesh and step at 17 m/s": `paper` 26.151 Hz, 28.05 mm, 14.718 V).
 pub const ACCURACY: &[Accuracy] = &[
     Accuracy { preset: "fast", frequency: 3.9, rms_tip: -1.8, rms_voltage: 3.6 },

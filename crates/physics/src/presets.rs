@@ -53,7 +53,7 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             c.solver.time_step = 2.0e-4;
         }
         "fast" => {
-            // Chosen by the convergence study in README ("The fast preset"), the
+            // Chosen by the convergence study in docs/performance.md ("The fast preset"), the
             // fastest mesh measured that stays within 5 % of `paper` at 17 m/s:
             // f +3.9 %, RMS tip −1.8 %, RMS voltage +3.6 %, at 0.84 s of CPU per
             // simulated second on one core. The wake is prescribed (convected with

@@ -601,7 +601,7 @@ fn fig8_free_vibration_frequency_decay_and_phase() {
 /// of the `paper` preset's in frequency and RMS voltage (and RMS tip displacement).
 /// Reference: the `paper` preset (52 × 14 panels, free wake, 13 elements, Δt = 1e-4 s)
 /// at 17 m/s, R = 1 MΩ, §3.2 start, statistics over the last 0.4 s of 1.0 s
-/// (`examples/flutter_probe.rs`, README "Flutter of the paper's harvester"): f 26.151 Hz,
+/// (`examples/flutter_probe.rs`, docs/paper.md "Flutter probes"): f 26.151 Hz,
 /// RMS tip 28.05 mm, RMS V 14.718 V. That run takes ~200 s of CPU, so its numbers are
 /// stated here, not recomputed. Measured for `fast`: +3.9 %, −1.8 %, +3.6 %; tolerance
 /// 5 %. Suspect the `fast` preset (`src/presets.rs`), `aero::solver`
