@@ -269,7 +269,9 @@ fn python_tests(fmu: &Path) -> Result<(), String> {
     let python = python_venv()?;
     eprintln!("\n==> pytest tests/python");
     let status = Command::new(&python)
-        .args(["-m", "pytest", "-v", "tests/python"])
+        // The tests are independent and CPU-bound: one worker per core (pytest-xdist)
+        // runs them side by side, the slowest file's four cases on different workers.
+        .args(["-m", "pytest", "-v", "-n", "auto", "tests/python"])
         .current_dir(root())
         .env("FLUTTER_HARVESTER_FMU", fmu)
         .env("PATH", venv_path(&python))
