@@ -77,16 +77,19 @@ fn strip_lift(l: &Loads, j: usize, fs: [f64; 3], width: f64) -> f64 {
     (f[2] * fs[0] - f[0] * fs[2]) / u / width
 }
 
-#[test]
-fn wagner_impulsive_start() {
-    // A wing of aspect ratio 1000 (2D limit at its mid-span strip), 16 chordwise
-    // panels, Δt = Δc/U, prescribed wake 30 chords long; lift of the mid-span strip
-    // over its steady value against Wagner's φ(s) (Jones), s = 2Ut/c; tolerance 2 %
-    // for s ≥ 2 (docs/reference/validation-data.md).
+/// Wagner's φ(s) (Jones), s = 2Ut/c, from docs/reference/validation-data.md.
+const WAGNER: [(f64, f64); 6] =
+    [(2.0, 0.6655), (4.0, 0.7616), (6.0, 0.8190), (10.0, 0.8786), (20.0, 0.9328), (40.0, 0.9733)];
+
+/// The impulsive start of a wing of aspect ratio 1000 (2D limit at its mid-span
+/// strip), 16 chordwise panels, Δt = `ratio` Δc/U, wake 30 chords long, prescribed or
+/// free: the lift of the mid-span strip over its steady value at each s of
+/// [`WAGNER`] up to `s_max`, as (s, L/L∞, φ).
+fn wagner_run(ratio: f64, free_wake: bool, s_max: f64) -> Vec<(f64, f64, f64)> {
     let (m, n, ar) = (16, 8, 1000.0);
-    let mut a = aero(m, n, true, false);
+    let mut a = aero(m, n, true, free_wake);
     a.wake_length = 30.0;
-    a.max_wake_rows = 1000;
+    a.max_wake_rows = 100_000;
     let mut u = Uvlm::new(&a, &AIR, 1.0, ar).unwrap();
     let kin = Kinematics::rigid_plate(u.stations(), 0.0, 0.0, 0.0, 0.0, 0.0);
     let al: f64 = 1e-3;
@@ -96,13 +99,11 @@ fn wagner_impulsive_start() {
     let steady = strip_lift(u.solve_steady(&kin, fs).unwrap(), j, fs, db);
     let cl_2d = steady / (0.5 * al);
     let e2d = (cl_2d - 2.0 * std::f64::consts::PI).abs() / (2.0 * std::f64::consts::PI);
-    println!("Wagner: steady mid-span cl = {cl_2d:.5} (2π: error {:.3} %)", 100.0 * e2d);
     assert!(e2d < 0.005, "aero::solver: mid-span strip of A = 1000 is not 2D: cl = {cl_2d}");
-    let dt = 1.0 / m as f64;
-    let table = [(2.0, 0.6655), (4.0, 0.7616), (6.0, 0.8190), (10.0, 0.8786), (20.0, 0.9328), (40.0, 0.9733)];
+    let dt = ratio / m as f64;
     let mut step = 0usize;
-    let mut worst: f64 = 0.0;
-    for (s, phi) in table {
+    let mut out = Vec::new();
+    for (s, phi) in WAGNER.into_iter().filter(|(s, _)| *s <= s_max) {
         let target = (0.5 * s / dt).round() as usize;
         let mut lift = 0.0;
         while step < target {
@@ -110,13 +111,50 @@ fn wagner_impulsive_start() {
             u.commit().unwrap();
             step += 1;
         }
-        let ratio = lift / steady;
+        out.push((s, lift / steady, phi));
+    }
+    out
+}
+
+/// Checks a Wagner run against φ(s) for s ≥ 2, tolerance 2 %; returns the worst error.
+fn check_wagner(label: &str, run: &[(f64, f64, f64)]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for &(s, ratio, phi) in run {
         let err = (ratio - phi).abs() / phi;
         worst = worst.max(err);
-        println!("Wagner s = {s}: L/L∞ = {ratio:.5}, φ = {phi}, error {:+.3} %", 100.0 * (ratio - phi) / phi);
-        assert!(err < 0.02, "aero::wake/loads: Wagner at s = {s}: {ratio:.5} vs φ = {phi} ({err:.2e})");
+        println!(
+            "Wagner {label} s = {s}: L/L∞ = {ratio:.5}, φ = {phi}, error {:+.3} %",
+            100.0 * (ratio - phi) / phi
+        );
+        assert!(
+            err < 0.02,
+            "aero::wake/loads: Wagner ({label}) at s = {s}: {ratio:.5} vs φ = {phi} ({err:.2e})"
+        );
     }
-    println!("Wagner: worst error for s ≥ 2: {:.3} %", 100.0 * worst);
+    println!("Wagner {label}: worst error for s ≥ 2: {:.3} %", 100.0 * worst);
+    worst
+}
+
+#[test]
+fn wagner_impulsive_start() {
+    // Δt = Δc/U, prescribed wake: the shed line falls on the lattice's trailing line.
+    // Tolerance 2 % for s ≥ 2 (docs/reference/validation-data.md).
+    check_wagner("UΔt/Δc = 1, prescribed", &wagner_run(1.0, false, 40.0));
+}
+
+#[test]
+#[ignore = "fails today: +3.1 % at s = 2, UΔt/Δc = 0.3 (issue 15.5; docs/validation.md, The wake at the presets' step ratios)"]
+fn wagner_at_the_presets_step_ratios() {
+    // The presets run at UΔt/Δs = 0.3–0.8 (17 m/s, Δs = 0.13 m / chordwise panels:
+    // paper 52 panels and 1e-4 s, medium 26 and 2e-4 s: 0.68; fast 12 and 5e-4 s: 0.78;
+    // coarse 12 and 2e-4 s: 0.31), with the newest shed line a quarter of the step
+    // behind the trailing edge (aero::wake). The same impulsive start at UΔt/Δc = 0.3,
+    // 0.5, 0.7 with the prescribed wake (s = 2 … 40), and with the free wake
+    // (s = 2 … 10: its convection is quadratic in the rows); tolerance 2 %.
+    for ratio in [0.3, 0.5, 0.7] {
+        check_wagner(&format!("UΔt/Δc = {ratio}, prescribed"), &wagner_run(ratio, false, 40.0));
+        check_wagner(&format!("UΔt/Δc = {ratio}, free"), &wagner_run(ratio, true, 10.0));
+    }
 }
 
 /// Theodorsen C(k) from docs/reference/validation-data.md.
@@ -126,68 +164,100 @@ fn theodorsen_c(k: f64) -> (f64, f64) {
     (*f, *g)
 }
 
-#[test]
-fn theodorsen_harmonic_plunge() {
-    // Plunge z = h₀ sin ωt of a flat plate (mid-span strip of A = 1000), prescribed
-    // wake. Theodorsen, per unit span (z up): L = −πρb² z̈ − 2πρUb C(k) ż, so the
-    // complex amplitude is L̂ = πρU²h₀ [k² + 2kG − 2ikF] (b = c/2, k = ωb/U), lift
-    // including the non-circulatory (added-mass) part. Lift amplitude and phase (vs
-    // the plunge displacement) from a least-squares fit over the last period;
-    // tolerance 3 % each (phase: relative to Theodorsen's phase in radians).
-    // (k, chordwise panels, wake length in chords, periods)
-    let cases = [(0.1, 8, 60.0, 3.0), (0.5, 16, 30.0, 4.0), (1.0, 32, 20.0, 4.0)];
-    for (k, m, wake, periods) in cases {
-        let n = 4;
-        let ar = 1000.0;
-        let mut a = aero(m, n, true, false);
-        a.wake_length = wake;
-        a.max_wake_rows = 100_000;
-        let mut u = Uvlm::new(&a, &AIR, 1.0, ar).unwrap();
-        let (c, uu, rho, h0) = (1.0, 1.0, 1.0, 1e-3);
-        let om = k * uu / (c / 2.0);
-        let dt = c / (m as f64 * uu);
-        let period = 2.0 * std::f64::consts::PI / om;
-        let steps = (periods * period / dt).round() as usize;
-        let last = (period / dt).round() as usize;
-        let st = u.stations().to_vec();
-        let db = ar / n as f64;
-        // Normal equations of l ≈ A sin ωt + B cos ωt + C.
-        let mut ata = [[0.0; 3]; 3];
-        let mut atb = [0.0; 3];
-        for i in 1..=steps {
-            let t = i as f64 * dt;
-            let kin =
-                Kinematics::rigid_plate(&st, h0 * (om * t).sin(), h0 * om * (om * t).cos(), 0.0, 0.0, 0.0);
-            let l = u.evaluate(&kin, [uu, 0.0, 0.0], dt).unwrap().strip_force(n / 2)[2] / db;
-            u.commit().unwrap();
-            if i > steps - last {
-                let r = [(om * t).sin(), (om * t).cos(), 1.0];
-                for p in 0..3 {
-                    for q in 0..3 {
-                        ata[p][q] += r[p] * r[q];
-                    }
-                    atb[p] += r[p] * l;
+/// Plunge z = h₀ sin ωt of a flat plate (mid-span strip of A = 1000), `m` chordwise
+/// panels, Δt = `ratio` Δc/U, wake `wake` chords long, prescribed or free, over
+/// `periods` periods. Theodorsen, per unit span (z up): L = −πρb² z̈ − 2πρUb C(k) ż,
+/// so the complex amplitude is L̂ = πρU²h₀ [k² + 2kG − 2ikF] (b = c/2, k = ωb/U), lift
+/// including the non-circulatory (added-mass) part. Lift amplitude and phase (vs the
+/// plunge displacement) from a least-squares fit over the last period, against
+/// Theodorsen's; returns the relative errors (amplitude, phase in radians relative).
+fn theodorsen_run(k: f64, m: usize, wake: f64, periods: f64, ratio: f64, free_wake: bool) -> (f64, f64) {
+    let n = 4;
+    let ar = 1000.0;
+    let mut a = aero(m, n, true, free_wake);
+    a.wake_length = wake;
+    a.max_wake_rows = 100_000;
+    let mut u = Uvlm::new(&a, &AIR, 1.0, ar).unwrap();
+    let (c, uu, rho, h0) = (1.0, 1.0, 1.0, 1e-3);
+    let om = k * uu / (c / 2.0);
+    let dt = ratio * c / (m as f64 * uu);
+    let period = 2.0 * std::f64::consts::PI / om;
+    let steps = (periods * period / dt).round() as usize;
+    let last = (period / dt).round() as usize;
+    let st = u.stations().to_vec();
+    let db = ar / n as f64;
+    // Normal equations of l ≈ A sin ωt + B cos ωt + C.
+    let mut ata = [[0.0; 3]; 3];
+    let mut atb = [0.0; 3];
+    for i in 1..=steps {
+        let t = i as f64 * dt;
+        let kin = Kinematics::rigid_plate(&st, h0 * (om * t).sin(), h0 * om * (om * t).cos(), 0.0, 0.0, 0.0);
+        let l = u.evaluate(&kin, [uu, 0.0, 0.0], dt).unwrap().strip_force(n / 2)[2] / db;
+        u.commit().unwrap();
+        if i > steps - last {
+            let r = [(om * t).sin(), (om * t).cos(), 1.0];
+            for p in 0..3 {
+                for q in 0..3 {
+                    ata[p][q] += r[p] * r[q];
                 }
+                atb[p] += r[p] * l;
             }
         }
-        let x = solve3(ata, atb);
-        let (f, g) = theodorsen_c(k);
-        let s = std::f64::consts::PI * rho * uu * uu * h0;
-        let (tr, ti) = (s * (k * k + 2.0 * k * g), -s * 2.0 * k * f);
-        let (amp, phase) = (x[0].hypot(x[1]), x[1].atan2(x[0]));
-        let (tamp, tphase) = (tr.hypot(ti), ti.atan2(tr));
-        let ea = (amp - tamp).abs() / tamp;
-        let ep = (phase - tphase).abs() / tphase.abs();
-        println!(
-            "Theodorsen k = {k} (M = {m}): amplitude {amp:.5e} vs {tamp:.5e} ({:+.3} %), phase {:.3}° vs {:.3}° ({:+.3} %, {:+.3}°)",
-            100.0 * (amp - tamp) / tamp,
-            phase.to_degrees(),
-            tphase.to_degrees(),
-            100.0 * (phase - tphase) / tphase.abs(),
-            (phase - tphase).to_degrees()
+    }
+    let x = solve3(ata, atb);
+    let (f, g) = theodorsen_c(k);
+    let s = std::f64::consts::PI * rho * uu * uu * h0;
+    let (tr, ti) = (s * (k * k + 2.0 * k * g), -s * 2.0 * k * f);
+    let (amp, phase) = (x[0].hypot(x[1]), x[1].atan2(x[0]));
+    let (tamp, tphase) = (tr.hypot(ti), ti.atan2(tr));
+    println!(
+        "Theodorsen k = {k} (M = {m}, UΔt/Δc = {ratio}, {} wake): amplitude {amp:.5e} vs {tamp:.5e} ({:+.3} %), phase {:.3}° vs {:.3}° ({:+.3} %, {:+.3}°)",
+        if free_wake { "free" } else { "prescribed" },
+        100.0 * (amp - tamp) / tamp,
+        phase.to_degrees(),
+        tphase.to_degrees(),
+        100.0 * (phase - tphase) / tphase.abs(),
+        (phase - tphase).to_degrees()
+    );
+    ((amp - tamp).abs() / tamp, (phase - tphase).abs() / tphase.abs())
+}
+
+/// Asserts a Theodorsen run within 3 % in amplitude and phase.
+fn check_theodorsen(k: f64, label: &str, (ea, ep): (f64, f64)) {
+    assert!(ea < 0.03, "aero::loads/wake: Theodorsen k = {k} ({label}): amplitude error {ea:.2e}");
+    assert!(ep < 0.03, "aero::loads/wake: Theodorsen k = {k} ({label}): phase error {ep:.2e}");
+}
+
+/// (k, chordwise panels, wake length in chords, periods) of the Theodorsen cases.
+const THEODORSEN_CASES: [(f64, usize, f64, f64); 3] =
+    [(0.1, 8, 60.0, 3.0), (0.5, 16, 30.0, 4.0), (1.0, 32, 20.0, 4.0)];
+
+#[test]
+fn theodorsen_harmonic_plunge() {
+    // Δt = Δc/U, prescribed wake; tolerance 3 % each (phase: relative to Theodorsen's
+    // phase in radians).
+    for (k, m, wake, periods) in THEODORSEN_CASES {
+        check_theodorsen(k, "UΔt/Δc = 1, prescribed", theodorsen_run(k, m, wake, periods, 1.0, false));
+    }
+}
+
+#[test]
+#[ignore = "fails today: amplitude +2.7 … +7.2 % at UΔt/Δc = 0.3–0.7 (issue 15.5; docs/validation.md, The wake at the presets' step ratios)"]
+fn theodorsen_at_the_presets_step_ratios() {
+    // As `theodorsen_harmonic_plunge` at UΔt/Δc = 0.3, 0.5, 0.7 (the presets' range,
+    // see `wagner_at_the_presets_step_ratios`): the prescribed wake at k = 0.1, 0.5, 1,
+    // and the free wake at k = 1 (16 chordwise panels, a wake of 10 chords, 3 periods:
+    // its convection is quadratic in the rows); tolerance 3 %.
+    for ratio in [0.3, 0.5, 0.7] {
+        for (k, m, wake, periods) in THEODORSEN_CASES {
+            let label = format!("UΔt/Δc = {ratio}, prescribed");
+            check_theodorsen(k, &label, theodorsen_run(k, m, wake, periods, ratio, false));
+        }
+        check_theodorsen(
+            1.0,
+            &format!("UΔt/Δc = {ratio}, free"),
+            theodorsen_run(1.0, 16, 10.0, 3.0, ratio, true),
         );
-        assert!(ea < 0.03, "aero::loads/wake: Theodorsen k = {k}: amplitude error {ea:.2e}");
-        assert!(ep < 0.03, "aero::loads/wake: Theodorsen k = {k}: phase error {ep:.2e}");
     }
 }
 
