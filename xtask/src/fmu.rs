@@ -1,20 +1,38 @@
 //! `cargo xtask fmu`: the shared library, built once with the `dist` profile (no debug
-//! info, stripped, panics unwinding), packaged as one FMU per preset
+//! info, stripped, panics unwinding) against glibc 2.17's symbol versions
+//! ([`LINUX_TARGET`], [`GLIBC`]), packaged as one FMU per preset
 //! ([`variables::VARIANTS`]): target/fmu/FlutterHarvester.fmu (the paper's start
 //! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit`)
 //! beside them, target/fmu/FlutterCircuit.fmu.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use flutter_harvester::model::state::fnv1a64;
 use flutter_harvester::variables::{self, Variant};
 use zip::write::SimpleFileOptions;
 
-use crate::{Scenario, cargo, root, run_cmd, target_dir};
+use crate::{Scenario, root, run_cmd, target_dir};
 
 /// The cargo profile of the shipped library (`[profile.dist]` in the workspace manifest).
 pub const PROFILE: &str = "dist";
+
+/// The Rust target of the shipped `binaries/linux64` libraries.
+pub const LINUX_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// The newest glibc whose symbol versions the shipped Linux libraries may need: they
+/// are linked by zig against glibc 2.17's (cargo-zigbuild's target suffix
+/// `x86_64-unknown-linux-gnu.2.17`), the oldest glibc Rust's std supports (CentOS/RHEL
+/// 7); a host-linked library needs its build machine's glibc (GLIBC_2.34 on Debian 12).
+/// The symbol versions are checked by the `glibc` test of this crate.
+pub const GLIBC: &str = "2.17";
+
+/// Where the FMUs' shared libraries are built: target/x86_64-unknown-linux-gnu/dist
+/// (cargo's layout for an explicit `--target`).
+pub fn library_dir() -> PathBuf {
+    target_dir().join(LINUX_TARGET).join(PROFILE)
+}
 
 /// Where the generic FMU is written (target/fmu/FlutterHarvester.fmu).
 pub fn fmu_path() -> PathBuf {
@@ -52,14 +70,21 @@ fn check_generated() -> Result<(), String> {
 /// Builds every FMU and returns the generic one's path.
 pub fn build() -> Result<PathBuf, String> {
     check_generated()?;
+    // The zig-linked build is the only build of the FMU libraries: one release build.
+    let python = crate::build_venv()?;
+    let zigbuild = python.parent().expect("python lives in bin/").join("cargo-zigbuild");
+    let target = format!("{LINUX_TARGET}.{GLIBC}");
     run_cmd(
-        &format!("cargo build --profile {PROFILE} (the FMUs' shared libraries)"),
+        &format!("cargo zigbuild --profile {PROFILE} --target {target} (the FMUs' shared libraries)"),
         // One invocation for both FMU libraries: one feature resolution, so the physics
-        // is compiled once for both.
-        cargo().args([
-            "build",
+        // is compiled once for both. cargo-zigbuild finds zig as `python3 -m ziglang`
+        // of the venv (first on PATH).
+        Command::new(zigbuild).current_dir(root()).env("PATH", crate::venv_path(&python)).args([
+            "zigbuild",
             "--profile",
             PROFILE,
+            "--target",
+            &target,
             "--package",
             "flutter_harvester",
             "--package",
@@ -67,7 +92,7 @@ pub fn build() -> Result<PathBuf, String> {
             "--lib",
         ]),
     )?;
-    let built = target_dir().join(PROFILE).join("libflutter_harvester.so");
+    let built = library_dir().join("libflutter_harvester.so");
     let notices = crate::licenses::notices("flutter_harvester")?;
     eprintln!("==> {} license notices (documentation/licenses/)", notices.len());
     for variant in variables::VARIANTS {
@@ -86,7 +111,7 @@ pub fn circuit_fmu_path() -> PathBuf {
 /// description, its library and the license notices of what it links.
 fn circuit() -> Result<(), String> {
     use flutter_circuit::variables as circuit;
-    let built = target_dir().join(PROFILE).join(format!("lib{}.so", circuit::MODEL_IDENTIFIER));
+    let built = library_dir().join(format!("lib{}.so", circuit::MODEL_IDENTIFIER));
     let staging = root().join("fmu-build").join("staging").join(circuit::MODEL_NAME);
     let _ = std::fs::remove_dir_all(&staging);
     let bin = staging.join("binaries").join("linux64");

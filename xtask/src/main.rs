@@ -8,6 +8,8 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 
 mod fmu;
+#[cfg(test)]
+mod glibc;
 mod libclang;
 mod licenses;
 mod paper;
@@ -236,25 +238,52 @@ fn test() -> Result<(), String> {
 /// pinned to exact versions in `python/requirements.txt`.
 const PYTHON_REQUIREMENTS: &str = include_str!("../../python/requirements.txt");
 
-/// The project's Python environment `target/venv` with [`PYTHON_REQUIREMENTS`]
-/// (created or updated when the marker file does not hold exactly that file's
-/// content, so editing a pin reinstalls); returns its interpreter.
+/// The build tools of `cargo xtask fmu` (zig and cargo-zigbuild, [`fmu`]), pinned in
+/// `python/requirements-build.txt`.
+const BUILD_REQUIREMENTS: &str = include_str!("../../python/requirements-build.txt");
+
+/// The project's Python environment `target/venv` with [`PYTHON_REQUIREMENTS`];
+/// returns its interpreter.
 pub fn python_venv() -> Result<PathBuf, String> {
+    venv_with(
+        "requirements.txt",
+        PYTHON_REQUIREMENTS,
+        "fmpy bench, Dask sweeps",
+        ".flutter-harvester-requirements",
+    )
+}
+
+/// `target/venv` with [`BUILD_REQUIREMENTS`] (not the bench's packages: `cargo xtask
+/// fmu` needs only these); returns its interpreter.
+pub fn build_venv() -> Result<PathBuf, String> {
+    venv_with(
+        "requirements-build.txt",
+        BUILD_REQUIREMENTS,
+        "zig, cargo-zigbuild",
+        ".flutter-harvester-requirements-build",
+    )
+}
+
+/// `target/venv` (created if missing) with the pinned packages of `python/<file>`,
+/// whose content is `text`: installed when the marker file `marker` in the venv does
+/// not hold exactly that content, so editing a pin reinstalls. Returns the venv's
+/// interpreter.
+fn venv_with(file: &str, text: &str, what: &str, marker: &str) -> Result<PathBuf, String> {
     let venv = target_dir().join("venv");
     let python = venv.join("bin").join("python");
-    let marker = venv.join(".flutter-harvester-requirements");
-    if std::fs::read_to_string(&marker).ok().as_deref() != Some(PYTHON_REQUIREMENTS) {
+    let marker = venv.join(marker);
+    if std::fs::read_to_string(&marker).ok().as_deref() != Some(text) {
         if !python.exists() {
             run_cmd("python3 -m venv target/venv", Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
         }
-        let requirements = root().join("python").join("requirements.txt");
+        let requirements = root().join("python").join(file);
         run_cmd(
-            "pip install -r python/requirements.txt (fmpy bench, Dask sweeps)",
+            &format!("pip install -r python/{file} ({what})"),
             Command::new(&python).args(["-m", "pip", "install", "--quiet", "-r"]).arg(&requirements),
         )?;
-        std::fs::write(&marker, PYTHON_REQUIREMENTS).map_err(|e| e.to_string())?;
+        std::fs::write(&marker, text).map_err(|e| e.to_string())?;
     } else {
-        eprintln!("\n==> reusing target/venv");
+        eprintln!("\n==> reusing target/venv (python/{file})");
     }
     Ok(python)
 }
