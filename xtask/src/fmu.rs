@@ -3,7 +3,8 @@
 //! ([`LINUX_TARGET`], [`GLIBC`]), packaged as one FMU per preset
 //! ([`variables::VARIANTS`]): target/fmu/FlutterHarvester.fmu (the paper's start
 //! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit`)
-//! beside them, target/fmu/FlutterCircuit.fmu.
+//! beside them, target/fmu/FlutterCircuit.fmu; with each, its FMI Cross-Check files
+//! ([`crate::cross_check`]) in target/fmu/cross-check/.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -127,6 +128,8 @@ fn circuit() -> Result<(), String> {
     let out = circuit_fmu_path();
     zip_dir(&staging, &out)?;
     eprintln!("==> wrote {}", out.display());
+    crate::cross_check::circuit(&bin.join(format!("{}.so", circuit::MODEL_IDENTIFIER)), &out)?;
+    eprintln!("==> wrote {}", crate::cross_check::dir(circuit::MODEL_NAME).display());
     Ok(())
 }
 
@@ -157,6 +160,8 @@ fn package(variant: &Variant, library: &Path, notices: &[crate::licenses::Notice
     std::fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
     zip_dir(&staging, &out)?;
     eprintln!("==> wrote {}", out.display());
+    crate::cross_check::harvester(variant, &doc.join("reference_results.csv"), &out)?;
+    eprintln!("==> wrote {}", crate::cross_check::dir(variant.model_name).display());
     Ok(())
 }
 

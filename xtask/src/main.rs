@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 
+mod cross_check;
 mod fmu;
 #[cfg(test)]
 mod glibc;
