@@ -1,6 +1,7 @@
 //! `cargo xtask fmu`: the shared library, built once with the `dist` profile (no debug
 //! info, stripped, panics unwinding) against glibc 2.17's symbol versions
-//! ([`LINUX_TARGET`], [`GLIBC`]), packaged as one FMU per preset
+//! ([`LINUX_TARGET`], [`GLIBC`]) and for win64 ([`crate::win64`]), packaged as one FMU
+//! per preset
 //! ([`variables::VARIANTS`]): target/fmu/FlutterHarvester.fmu (the paper's start
 //! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit`)
 //! beside them, target/fmu/FlutterCircuit.fmu; with each, its FMI Cross-Check files
@@ -68,32 +69,39 @@ fn check_generated() -> Result<(), String> {
     Ok(())
 }
 
+/// Runs cargo-zigbuild with `args` in the workspace; it finds zig as `python3 -m
+/// ziglang` of the venv (first on PATH).
+pub fn zigbuild(what: &str, args: &[&str]) -> Result<(), String> {
+    let python = crate::build_venv()?;
+    let exe = python.parent().expect("python lives in bin/").join("cargo-zigbuild");
+    run_cmd(
+        &format!("cargo {} ({what})", args.join(" ")),
+        Command::new(exe).current_dir(root()).env("PATH", crate::venv_path(&python)).args(args),
+    )
+}
+
+/// Where the FMUs' win64 libraries are built: target/x86_64-pc-windows-gnu/dist.
+pub fn windows_library_dir() -> PathBuf {
+    target_dir().join(crate::win64::WINDOWS_TARGET).join(PROFILE)
+}
+
 /// Builds every FMU and returns the generic one's path.
 pub fn build() -> Result<PathBuf, String> {
     check_generated()?;
-    // The zig-linked build is the only build of the FMU libraries: one release build.
-    let python = crate::build_venv()?;
-    let zigbuild = python.parent().expect("python lives in bin/").join("cargo-zigbuild");
-    let target = format!("{LINUX_TARGET}.{GLIBC}");
-    run_cmd(
-        &format!("cargo zigbuild --profile {PROFILE} --target {target} (the FMUs' shared libraries)"),
-        // One invocation for both FMU libraries: one feature resolution, so the physics
-        // is compiled once for both. cargo-zigbuild finds zig as `python3 -m ziglang`
-        // of the venv (first on PATH).
-        Command::new(zigbuild).current_dir(root()).env("PATH", crate::venv_path(&python)).args([
-            "zigbuild",
-            "--profile",
-            PROFILE,
-            "--target",
-            &target,
-            "--package",
-            "flutter_harvester",
-            "--package",
-            "flutter_circuit",
-            "--lib",
-        ]),
-    )?;
-    let built = library_dir().join("libflutter_harvester.so");
+    // The zig-linked builds are the only builds of the FMU libraries. One invocation
+    // per platform for both FMU libraries: one feature resolution, so the physics is
+    // compiled once per platform.
+    let libraries = ["--package", "flutter_harvester", "--package", "flutter_circuit", "--lib"];
+    let linux = format!("{LINUX_TARGET}.{GLIBC}");
+    for (what, target) in [("linux64", linux.as_str()), ("win64", crate::win64::WINDOWS_TARGET)] {
+        let mut args = vec!["zigbuild", "--profile", PROFILE, "--target", target];
+        args.extend(libraries);
+        zigbuild(&format!("the FMUs' {what} libraries"), &args)?;
+    }
+    let built = Libraries {
+        linux: library_dir().join("libflutter_harvester.so"),
+        windows: windows_library_dir().join("flutter_harvester.dll"),
+    };
     let notices = crate::licenses::notices("flutter_harvester")?;
     eprintln!("==> {} license notices (documentation/licenses/)", notices.len());
     for variant in variables::VARIANTS {
@@ -101,6 +109,28 @@ pub fn build() -> Result<PathBuf, String> {
     }
     circuit()?;
     Ok(fmu_path())
+}
+
+/// One FMU's built libraries.
+struct Libraries {
+    linux: PathBuf,
+    windows: PathBuf,
+}
+
+impl Libraries {
+    /// Copies them into the staged FMU `staging` as `binaries/linux64/<identifier>.so`
+    /// and `binaries/win64/<identifier>.dll`; returns the staged linux64 library.
+    fn stage(&self, staging: &Path, identifier: &str) -> Result<PathBuf, String> {
+        let linux = staging.join("binaries").join("linux64");
+        let windows = staging.join("binaries").join("win64");
+        for d in [&linux, &windows] {
+            std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
+        }
+        let so = linux.join(format!("{identifier}.so"));
+        copy(&self.linux, &so)?;
+        copy(&self.windows, &windows.join(format!("{identifier}.dll")))?;
+        Ok(so)
+    }
 }
 
 /// Where the circuit FMU is written (target/fmu/FlutterCircuit.fmu).
@@ -112,40 +142,40 @@ pub fn circuit_fmu_path() -> PathBuf {
 /// description, its library and the license notices of what it links.
 fn circuit() -> Result<(), String> {
     use flutter_circuit::variables as circuit;
-    let built = library_dir().join(format!("lib{}.so", circuit::MODEL_IDENTIFIER));
+    let built = Libraries {
+        linux: library_dir().join(format!("lib{}.so", circuit::MODEL_IDENTIFIER)),
+        windows: windows_library_dir().join(format!("{}.dll", circuit::MODEL_IDENTIFIER)),
+    };
     let staging = root().join("fmu-build").join("staging").join(circuit::MODEL_NAME);
     let _ = std::fs::remove_dir_all(&staging);
-    let bin = staging.join("binaries").join("linux64");
     let licenses = staging.join("documentation").join("licenses");
-    for d in [&bin, &licenses] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
-    }
+    std::fs::create_dir_all(&licenses).map_err(|e| format!("{}: {e}", licenses.display()))?;
     copy(&root().join(circuit::MODEL_DESCRIPTION_PATH), &staging.join("modelDescription.xml"))?;
-    copy(&built, &bin.join(format!("{}.so", circuit::MODEL_IDENTIFIER)))?;
+    let so = built.stage(&staging, circuit::MODEL_IDENTIFIER)?;
     for n in crate::licenses::notices("flutter_circuit")? {
         std::fs::write(licenses.join(&n.file), &n.text).map_err(|e| format!("{}: {e}", n.file))?;
     }
     let out = circuit_fmu_path();
     zip_dir(&staging, &out)?;
     eprintln!("==> wrote {}", out.display());
-    crate::cross_check::circuit(&bin.join(format!("{}.so", circuit::MODEL_IDENTIFIER)), &out)?;
+    crate::cross_check::circuit(&so, &out)?;
     eprintln!("==> wrote {}", crate::cross_check::dir(circuit::MODEL_NAME).display());
     Ok(())
 }
 
 /// Stages and zips the FMU of `variant`.
-fn package(variant: &Variant, library: &Path, notices: &[crate::licenses::Notice]) -> Result<(), String> {
+fn package(
+    variant: &Variant,
+    libraries: &Libraries,
+    notices: &[crate::licenses::Notice],
+) -> Result<(), String> {
     let staging = root().join("fmu-build").join("staging").join(variant.model_name);
     let _ = std::fs::remove_dir_all(&staging);
-    let so_name = format!("{}.so", variant.model_identifier);
-    let bin = staging.join("binaries").join("linux64");
     let doc = staging.join("documentation");
     let licenses = doc.join("licenses");
-    for d in [&bin, &licenses] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
-    }
+    std::fs::create_dir_all(&licenses).map_err(|e| format!("{}: {e}", licenses.display()))?;
     copy(&root().join(variant.model_description_path()), &staging.join("modelDescription.xml"))?;
-    copy(library, &bin.join(&so_name))?;
+    let so = libraries.stage(&staging, variant.model_identifier)?;
     for entry in
         std::fs::read_dir(root().join("fmu-build").join("documentation")).map_err(|e| e.to_string())?
     {
@@ -155,7 +185,7 @@ fn package(variant: &Variant, library: &Path, notices: &[crate::licenses::Notice
     for n in notices {
         std::fs::write(licenses.join(&n.file), &n.text).map_err(|e| format!("{}: {e}", n.file))?;
     }
-    reference_results(variant, &bin.join(&so_name), &doc.join("reference_results.csv"))?;
+    reference_results(variant, &so, &doc.join("reference_results.csv"))?;
     let out = fmu_path_of(variant);
     std::fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
     zip_dir(&staging, &out)?;

@@ -19,6 +19,7 @@ mod progress;
 mod robust;
 mod run;
 mod sweep;
+mod win64;
 mod wind;
 
 #[derive(Parser)]
@@ -30,7 +31,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// The whole test suite: fmt check, clippy -D warnings, docs, the FMU, cargo test
+    /// The whole test suite: fmt check, clippy -D warnings, docs, the FMU, its win64
+    /// libraries under Wine against the linux64 ones, cargo test
     /// (unit + tests/fmu_*.rs against the built .fmu), the release-mode validation
     /// target, and the fmpy/pytest bench in tests/python (own venv in target/venv).
     Test,
@@ -57,6 +59,10 @@ enum Task {
     /// 1e5 tiny steps of the coarse preset through the FMI interface (with state
     /// save/restore): prints the resident memory at intervals, fails if it grows.
     Soak(robust::SoakArgs),
+    /// Builds the FMUs and runs their win64 libraries under Wine (Debian's wine64,
+    /// installed as root if missing) with the project's importer built for Windows:
+    /// fails unless every output equals the linux64 library's to 1e-12 relative.
+    Win64,
     /// A preset's FMU driven by a wind record (IEC 61400-1 Kaimal turbulence,
     /// calm-gust, step) at a fixed communication step: how far it gets, RMS voltage,
     /// energy; CSV in target/wind.
@@ -100,6 +106,7 @@ fn main() -> ExitCode {
         Task::Valgrind(args) => robust::valgrind(&args),
         Task::Soak(args) => robust::soak(&args),
         Task::Wind(args) => wind::run(&args),
+        Task::Win64 => fmu::build().and_then(|_| win64::check()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -206,6 +213,8 @@ fn test() -> Result<(), String> {
     lap("doc", &mut t);
     let fmu = fmu::build()?;
     lap("fmu", &mut t);
+    win64::check()?;
+    lap("win64 (wine)", &mut t);
     run_cmd(
         "cargo test (unit + integration, debug)",
         with_clang(cargo()).args(["test", "--workspace"]).env("FLUTTER_HARVESTER_FMU", &fmu),

@@ -31,7 +31,8 @@ pub type ValueReference = fmi2ValueReference;
 
 /// `modelName`, and the stem of the `.fmu` file.
 pub const MODEL_NAME: &str = "FlutterCircuit";
-/// The co-simulation `modelIdentifier`: `binaries/linux64/flutter_circuit.so`.
+/// The co-simulation `modelIdentifier`: `binaries/linux64/flutter_circuit.so` and
+/// `binaries/win64/flutter_circuit.dll`.
 pub const MODEL_IDENTIFIER: &str = "flutter_circuit";
 /// Where the model description is committed, relative to the workspace root.
 pub const MODEL_DESCRIPTION_PATH: &str = "modelDescription/FlutterCircuit.xml";

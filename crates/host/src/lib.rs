@@ -4,10 +4,12 @@
 //! - [`import`]: loads a shared library with libloading and wraps its fmi2
 //!   functions in safe methods;
 //! - [`logger`]: the importer's logger, a C variadic function (`logger.c`) feeding a
-//!   Rust sink.
+//!   Rust sink;
+//! - [`run`]: a fixed-step run with constant inputs (the `fmi2-run` binary).
 
 pub mod import;
 pub mod logger;
+pub mod run;
 
 pub use import::{Fmu, LogLine, Slave};
 pub use logger::LogSink;

@@ -25,7 +25,7 @@ pub struct Variant {
     /// `modelName`, and the stem of the `.fmu` file.
     pub model_name: &'static str,
     /// The co-simulation `modelIdentifier`: the shared library is
-    /// `binaries/linux64/<model_identifier>.so`.
+    /// `binaries/linux64/<model_identifier>.so` and `binaries/win64/<model_identifier>.dll`.
     pub model_identifier: &'static str,
     /// `DefaultExperiment/@stopTime` \[s\]: a run of a few seconds (see [`VARIANTS`]).
     pub stop_time: f64,
