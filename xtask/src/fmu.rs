@@ -93,6 +93,11 @@ pub fn build() -> Result<PathBuf, String> {
     // compiled once per platform.
     let libraries = ["--package", "flutter_harvester", "--package", "flutter_circuit", "--lib"];
     let linux = format!("{LINUX_TARGET}.{GLIBC}");
+    // The standard library of the Windows target (a no-op once installed).
+    run_cmd(
+        &format!("rustup target add {}", crate::win64::WINDOWS_TARGET),
+        Command::new("rustup").current_dir(root()).args(["target", "add", crate::win64::WINDOWS_TARGET]),
+    )?;
     for (what, target) in [("linux64", linux.as_str()), ("win64", crate::win64::WINDOWS_TARGET)] {
         let mut args = vec!["zigbuild", "--profile", PROFILE, "--target", target];
         args.extend(libraries);
