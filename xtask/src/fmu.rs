@@ -1,20 +1,42 @@
 //! `cargo xtask fmu`: the shared library, built once with the `dist` profile (no debug
-//! info, stripped, panics unwinding), packaged as one FMU per preset
+//! info, stripped, panics unwinding) against glibc 2.17's symbol versions
+//! ([`LINUX_TARGET`], [`GLIBC`]) and for win64 ([`crate::win64`]), packaged as one FMU
+//! per preset
 //! ([`variables::VARIANTS`]): target/fmu/FlutterHarvester.fmu (the paper's start
 //! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit`)
-//! beside them, target/fmu/FlutterCircuit.fmu.
+//! beside them, target/fmu/FlutterCircuit.fmu; with each, its FMI Cross-Check files
+//! ([`crate::cross_check`]) in target/fmu/cross-check/. The commands that only
+//! simulate here build the linux64 library alone ([`Platforms::Linux64`]), so after
+//! them the archives hold `binaries/linux64` only until the next `cargo xtask fmu`.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 use flutter_harvester::model::state::fnv1a64;
 use flutter_harvester::variables::{self, Variant};
 use zip::write::SimpleFileOptions;
 
-use crate::{Scenario, cargo, root, run_cmd, target_dir};
+use crate::{Scenario, root, run_cmd, target_dir};
 
 /// The cargo profile of the shipped library (`[profile.dist]` in the workspace manifest).
 pub const PROFILE: &str = "dist";
+
+/// The Rust target of the shipped `binaries/linux64` libraries.
+pub const LINUX_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// The newest glibc whose symbol versions the shipped Linux libraries may need: they
+/// are linked by zig against glibc 2.17's (cargo-zigbuild's target suffix
+/// `x86_64-unknown-linux-gnu.2.17`), the oldest glibc Rust's std supports (CentOS/RHEL
+/// 7); a host-linked library needs its build machine's glibc (GLIBC_2.34 on Debian 12).
+/// The symbol versions are checked by the `glibc` test of this crate.
+pub const GLIBC: &str = "2.17";
+
+/// Where the FMUs' shared libraries are built: target/x86_64-unknown-linux-gnu/dist
+/// (cargo's layout for an explicit `--target`).
+pub fn library_dir() -> PathBuf {
+    target_dir().join(LINUX_TARGET).join(PROFILE)
+}
 
 /// Where the generic FMU is written (target/fmu/FlutterHarvester.fmu).
 pub fn fmu_path() -> PathBuf {
@@ -49,32 +71,97 @@ fn check_generated() -> Result<(), String> {
     Ok(())
 }
 
-/// Builds every FMU and returns the generic one's path.
-pub fn build() -> Result<PathBuf, String> {
-    check_generated()?;
+/// Runs cargo-zigbuild with `args` in the workspace; it finds zig as `python3 -m
+/// ziglang` of the venv (first on PATH).
+pub fn zigbuild(what: &str, args: &[&str]) -> Result<(), String> {
+    let python = crate::build_venv()?;
+    let exe = python.parent().expect("python lives in bin/").join("cargo-zigbuild");
     run_cmd(
-        &format!("cargo build --profile {PROFILE} (the FMUs' shared libraries)"),
-        // One invocation for both FMU libraries: one feature resolution, so the physics
-        // is compiled once for both.
-        cargo().args([
-            "build",
-            "--profile",
-            PROFILE,
-            "--package",
-            "flutter_harvester",
-            "--package",
-            "flutter_circuit",
-            "--lib",
-        ]),
-    )?;
-    let built = target_dir().join(PROFILE).join("libflutter_harvester.so");
+        &format!("cargo {} ({what})", args.join(" ")),
+        Command::new(exe).current_dir(root()).env("PATH", crate::venv_path(&python)).args(args),
+    )
+}
+
+/// Where the FMUs' win64 libraries are built: target/x86_64-pc-windows-gnu/dist.
+pub fn windows_library_dir() -> PathBuf {
+    target_dir().join(crate::win64::WINDOWS_TARGET).join(PROFILE)
+}
+
+/// The platforms an FMU build packages.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Platforms {
+    /// `binaries/linux64` and `binaries/win64`: what `cargo xtask fmu` ships and
+    /// `cargo xtask test` checks.
+    All,
+    /// `binaries/linux64` only: for the commands that simulate the FMU here (`run`,
+    /// `sweep`, `paper`, `wind`, `valgrind`, `soak`), so that they do not wait for a
+    /// second release build they do not load.
+    Linux64,
+}
+
+/// Builds every FMU for both platforms and returns the generic one's path.
+pub fn build() -> Result<PathBuf, String> {
+    build_for(Platforms::All)
+}
+
+/// Builds every FMU with the libraries of `platforms` and returns the generic one's
+/// path.
+pub fn build_for(platforms: Platforms) -> Result<PathBuf, String> {
+    check_generated()?;
+    // The zig-linked builds are the only builds of the FMU libraries. One invocation
+    // per platform for both FMU libraries: one feature resolution, so the physics is
+    // compiled once per platform.
+    let libraries = ["--package", "flutter_harvester", "--package", "flutter_circuit", "--lib"];
+    let linux = format!("{LINUX_TARGET}.{GLIBC}");
+    let mut targets = vec![("linux64", linux.as_str())];
+    if platforms == Platforms::All {
+        // The standard library of the Windows target (a no-op once installed).
+        run_cmd(
+            &format!("rustup target add {}", crate::win64::WINDOWS_TARGET),
+            Command::new("rustup").current_dir(root()).args(["target", "add", crate::win64::WINDOWS_TARGET]),
+        )?;
+        targets.push(("win64", crate::win64::WINDOWS_TARGET));
+    }
+    for (what, target) in targets {
+        let mut args = vec!["zigbuild", "--profile", PROFILE, "--target", target];
+        args.extend(libraries);
+        zigbuild(&format!("the FMUs' {what} libraries"), &args)?;
+    }
+    let windows = |file: &str| (platforms == Platforms::All).then(|| windows_library_dir().join(file));
+    let built = Libraries {
+        linux: library_dir().join("libflutter_harvester.so"),
+        windows: windows("flutter_harvester.dll"),
+    };
     let notices = crate::licenses::notices("flutter_harvester")?;
     eprintln!("==> {} license notices (documentation/licenses/)", notices.len());
     for variant in variables::VARIANTS {
         package(variant, &built, &notices)?;
     }
-    circuit()?;
+    circuit(windows(&format!("{}.dll", flutter_circuit::variables::MODEL_IDENTIFIER)))?;
     Ok(fmu_path())
+}
+
+/// One FMU's built libraries (the win64 one when that platform was built).
+struct Libraries {
+    linux: PathBuf,
+    windows: Option<PathBuf>,
+}
+
+impl Libraries {
+    /// Copies them into the staged FMU `staging` as `binaries/linux64/<identifier>.so`
+    /// and `binaries/win64/<identifier>.dll`; returns the staged linux64 library.
+    fn stage(&self, staging: &Path, identifier: &str) -> Result<PathBuf, String> {
+        let linux = staging.join("binaries").join("linux64");
+        std::fs::create_dir_all(&linux).map_err(|e| format!("{}: {e}", linux.display()))?;
+        let so = linux.join(format!("{identifier}.so"));
+        copy(&self.linux, &so)?;
+        if let Some(dll) = &self.windows {
+            let windows = staging.join("binaries").join("win64");
+            std::fs::create_dir_all(&windows).map_err(|e| format!("{}: {e}", windows.display()))?;
+            copy(dll, &windows.join(format!("{identifier}.dll")))?;
+        }
+        Ok(so)
+    }
 }
 
 /// Where the circuit FMU is written (target/fmu/FlutterCircuit.fmu).
@@ -84,40 +171,40 @@ pub fn circuit_fmu_path() -> PathBuf {
 
 /// Packages the circuit FMU (`flutter_circuit`, built by [`build`]): its model
 /// description, its library and the license notices of what it links.
-fn circuit() -> Result<(), String> {
+fn circuit(windows: Option<PathBuf>) -> Result<(), String> {
     use flutter_circuit::variables as circuit;
-    let built = target_dir().join(PROFILE).join(format!("lib{}.so", circuit::MODEL_IDENTIFIER));
+    let built =
+        Libraries { linux: library_dir().join(format!("lib{}.so", circuit::MODEL_IDENTIFIER)), windows };
     let staging = root().join("fmu-build").join("staging").join(circuit::MODEL_NAME);
     let _ = std::fs::remove_dir_all(&staging);
-    let bin = staging.join("binaries").join("linux64");
     let licenses = staging.join("documentation").join("licenses");
-    for d in [&bin, &licenses] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
-    }
+    std::fs::create_dir_all(&licenses).map_err(|e| format!("{}: {e}", licenses.display()))?;
     copy(&root().join(circuit::MODEL_DESCRIPTION_PATH), &staging.join("modelDescription.xml"))?;
-    copy(&built, &bin.join(format!("{}.so", circuit::MODEL_IDENTIFIER)))?;
+    let so = built.stage(&staging, circuit::MODEL_IDENTIFIER)?;
     for n in crate::licenses::notices("flutter_circuit")? {
         std::fs::write(licenses.join(&n.file), &n.text).map_err(|e| format!("{}: {e}", n.file))?;
     }
     let out = circuit_fmu_path();
     zip_dir(&staging, &out)?;
     eprintln!("==> wrote {}", out.display());
+    crate::cross_check::circuit(&so, &out)?;
+    eprintln!("==> wrote {}", crate::cross_check::dir(circuit::MODEL_NAME).display());
     Ok(())
 }
 
 /// Stages and zips the FMU of `variant`.
-fn package(variant: &Variant, library: &Path, notices: &[crate::licenses::Notice]) -> Result<(), String> {
+fn package(
+    variant: &Variant,
+    libraries: &Libraries,
+    notices: &[crate::licenses::Notice],
+) -> Result<(), String> {
     let staging = root().join("fmu-build").join("staging").join(variant.model_name);
     let _ = std::fs::remove_dir_all(&staging);
-    let so_name = format!("{}.so", variant.model_identifier);
-    let bin = staging.join("binaries").join("linux64");
     let doc = staging.join("documentation");
     let licenses = doc.join("licenses");
-    for d in [&bin, &licenses] {
-        std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
-    }
+    std::fs::create_dir_all(&licenses).map_err(|e| format!("{}: {e}", licenses.display()))?;
     copy(&root().join(variant.model_description_path()), &staging.join("modelDescription.xml"))?;
-    copy(library, &bin.join(&so_name))?;
+    let so = libraries.stage(&staging, variant.model_identifier)?;
     for entry in
         std::fs::read_dir(root().join("fmu-build").join("documentation")).map_err(|e| e.to_string())?
     {
@@ -127,11 +214,13 @@ fn package(variant: &Variant, library: &Path, notices: &[crate::licenses::Notice
     for n in notices {
         std::fs::write(licenses.join(&n.file), &n.text).map_err(|e| format!("{}: {e}", n.file))?;
     }
-    reference_results(variant, &bin.join(&so_name), &doc.join("reference_results.csv"))?;
+    reference_results(variant, &so, &doc.join("reference_results.csv"))?;
     let out = fmu_path_of(variant);
     std::fs::create_dir_all(out.parent().expect("has a parent")).map_err(|e| e.to_string())?;
     zip_dir(&staging, &out)?;
     eprintln!("==> wrote {}", out.display());
+    crate::cross_check::harvester(variant, &doc.join("reference_results.csv"), &out)?;
+    eprintln!("==> wrote {}", crate::cross_check::dir(variant.model_name).display());
     Ok(())
 }
 

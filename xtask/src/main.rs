@@ -7,7 +7,10 @@ use std::time::Instant;
 
 use clap::{Args, Parser, Subcommand};
 
+mod cross_check;
 mod fmu;
+#[cfg(test)]
+mod glibc;
 mod libclang;
 mod licenses;
 mod paper;
@@ -16,6 +19,7 @@ mod progress;
 mod robust;
 mod run;
 mod sweep;
+mod win64;
 mod wind;
 
 #[derive(Parser)]
@@ -27,7 +31,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// The whole test suite: fmt check, clippy -D warnings, docs, the FMU, cargo test
+    /// The whole test suite: fmt check, clippy -D warnings, docs, the FMU, its win64
+    /// libraries under Wine against the linux64 ones, cargo test
     /// (unit + tests/fmu_*.rs against the built .fmu), the release-mode validation
     /// target, and the fmpy/pytest bench in tests/python (own venv in target/venv).
     Test,
@@ -54,6 +59,10 @@ enum Task {
     /// 1e5 tiny steps of the coarse preset through the FMI interface (with state
     /// save/restore): prints the resident memory at intervals, fails if it grows.
     Soak(robust::SoakArgs),
+    /// Builds the FMUs and runs their win64 libraries under Wine (Debian's wine64,
+    /// installed as root if missing) with the project's importer built for Windows:
+    /// fails unless every output equals the linux64 library's to 1e-12 relative.
+    Win64,
     /// A preset's FMU driven by a wind record (IEC 61400-1 Kaimal turbulence,
     /// calm-gust, step) at a fixed communication step: how far it gets, RMS voltage,
     /// energy; CSV in target/wind.
@@ -97,6 +106,7 @@ fn main() -> ExitCode {
         Task::Valgrind(args) => robust::valgrind(&args),
         Task::Soak(args) => robust::soak(&args),
         Task::Wind(args) => wind::run(&args),
+        Task::Win64 => fmu::build().and_then(|_| win64::check()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -203,6 +213,8 @@ fn test() -> Result<(), String> {
     lap("doc", &mut t);
     let fmu = fmu::build()?;
     lap("fmu", &mut t);
+    win64::check()?;
+    lap("win64 (wine)", &mut t);
     run_cmd(
         "cargo test (unit + integration, debug)",
         with_clang(cargo()).args(["test", "--workspace"]).env("FLUTTER_HARVESTER_FMU", &fmu),
@@ -236,25 +248,52 @@ fn test() -> Result<(), String> {
 /// pinned to exact versions in `python/requirements.txt`.
 const PYTHON_REQUIREMENTS: &str = include_str!("../../python/requirements.txt");
 
-/// The project's Python environment `target/venv` with [`PYTHON_REQUIREMENTS`]
-/// (created or updated when the marker file does not hold exactly that file's
-/// content, so editing a pin reinstalls); returns its interpreter.
+/// The build tools of `cargo xtask fmu` (zig and cargo-zigbuild, [`fmu`]), pinned in
+/// `python/requirements-build.txt`.
+const BUILD_REQUIREMENTS: &str = include_str!("../../python/requirements-build.txt");
+
+/// The project's Python environment `target/venv` with [`PYTHON_REQUIREMENTS`];
+/// returns its interpreter.
 pub fn python_venv() -> Result<PathBuf, String> {
+    venv_with(
+        "requirements.txt",
+        PYTHON_REQUIREMENTS,
+        "fmpy bench, Dask sweeps",
+        ".flutter-harvester-requirements",
+    )
+}
+
+/// `target/venv` with [`BUILD_REQUIREMENTS`] (not the bench's packages: `cargo xtask
+/// fmu` needs only these); returns its interpreter.
+pub fn build_venv() -> Result<PathBuf, String> {
+    venv_with(
+        "requirements-build.txt",
+        BUILD_REQUIREMENTS,
+        "zig, cargo-zigbuild",
+        ".flutter-harvester-requirements-build",
+    )
+}
+
+/// `target/venv` (created if missing) with the pinned packages of `python/<file>`,
+/// whose content is `text`: installed when the marker file `marker` in the venv does
+/// not hold exactly that content, so editing a pin reinstalls. Returns the venv's
+/// interpreter.
+fn venv_with(file: &str, text: &str, what: &str, marker: &str) -> Result<PathBuf, String> {
     let venv = target_dir().join("venv");
     let python = venv.join("bin").join("python");
-    let marker = venv.join(".flutter-harvester-requirements");
-    if std::fs::read_to_string(&marker).ok().as_deref() != Some(PYTHON_REQUIREMENTS) {
+    let marker = venv.join(marker);
+    if std::fs::read_to_string(&marker).ok().as_deref() != Some(text) {
         if !python.exists() {
             run_cmd("python3 -m venv target/venv", Command::new("python3").arg("-m").arg("venv").arg(&venv))?;
         }
-        let requirements = root().join("python").join("requirements.txt");
+        let requirements = root().join("python").join(file);
         run_cmd(
-            "pip install -r python/requirements.txt (fmpy bench, Dask sweeps)",
+            &format!("pip install -r python/{file} ({what})"),
             Command::new(&python).args(["-m", "pip", "install", "--quiet", "-r"]).arg(&requirements),
         )?;
-        std::fs::write(&marker, PYTHON_REQUIREMENTS).map_err(|e| e.to_string())?;
+        std::fs::write(&marker, text).map_err(|e| e.to_string())?;
     } else {
-        eprintln!("\n==> reusing target/venv");
+        eprintln!("\n==> reusing target/venv (python/{file})");
     }
     Ok(python)
 }

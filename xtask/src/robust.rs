@@ -129,7 +129,7 @@ fn summary(log: &str) -> Summary {
 
 pub fn valgrind(args: &ValgrindArgs) -> Result<(), String> {
     ensure_valgrind()?;
-    let fmu = fmu::build()?;
+    let fmu = fmu::build_for(crate::fmu::Platforms::Linux64)?;
     let all = ["fmu_import", "fmu_robustness", "fmu_threads", "fmu_fuzz"];
     let chosen: Vec<&str> =
         if args.tests.is_empty() { all.to_vec() } else { args.tests.iter().map(String::as_str).collect() };
@@ -203,7 +203,7 @@ fn shared_library(fmu: &Path) -> Result<PathBuf, String> {
 }
 
 pub fn soak(args: &SoakArgs) -> Result<(), String> {
-    let fmu_path = fmu::build()?;
+    let fmu_path = fmu::build_for(crate::fmu::Platforms::Linux64)?;
     let lib = Fmu::load(&shared_library(&fmu_path)?)?;
     let mut s = lib.instantiate("soak", &variables::generic().guid(), false)?;
     s.setup_experiment(0.0, None)?;

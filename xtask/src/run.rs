@@ -292,7 +292,7 @@ fn resolved(s: &Scenario) -> Result<Scenario, String> {
 
 pub fn run(args: &RunArgs) -> Result<(), String> {
     let s = &resolved(&args.scenario)?;
-    let fmu = crate::fmu::build()?;
+    let fmu = crate::fmu::build_for(crate::fmu::Platforms::Linux64)?;
     let dir = crate::fmu::unpack(&fmu)?;
     let so =
         dir.join("binaries").join("linux64").join(format!("{}.so", variables::generic().model_identifier));

@@ -427,7 +427,7 @@ pub fn reuse(sweeps: &[Sweep], out: &Path) -> Result<Outcome, String> {
 
 /// Builds the FMU and the venv, runs the sweeps, returns the results.
 pub fn execute(sweeps: &[Sweep], execution: &Execution, out: &Path) -> Result<Outcome, String> {
-    let fmu = crate::fmu::build()?;
+    let fmu = crate::fmu::build_for(crate::fmu::Platforms::Linux64)?;
     let python = crate::python_venv()?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let spec = spec(sweeps);

@@ -76,7 +76,7 @@ pub fn run(args: &WindArgs) -> Result<(), String> {
         record.speed.iter().cloned().fold(0.0, f64::max),
         record.clipped
     );
-    crate::fmu::build()?;
+    crate::fmu::build_for(crate::fmu::Platforms::Linux64)?;
     let dir = target_dir().join("fmu").join(format!("unpacked-{}", variant.model_name));
     let dir = crate::fmu::unpack_into(&crate::fmu::fmu_path_of(variant), dir)?;
     let so = dir.join("binaries").join("linux64").join(format!("{}.so", variant.model_identifier));
