@@ -149,6 +149,14 @@ impl Lattice {
         &self.stations[..self.m]
     }
 
+    /// Material coordinates of the ring centres (the collocation points, s = kΔs +
+    /// 3Δs/4), one per chordwise panel: where the ring's uniform potential jump
+    /// Δφ = Γ_k, and so its non-circulatory pressure ρ ∂Γ_k/∂t, is centred
+    /// ([`super::loads`]).
+    pub fn ring_centre_stations(&self) -> &[f64] {
+        &self.stations[self.m + 1..]
+    }
+
     /// Builds the ring geometry from the caller's kinematics.
     pub(crate) fn geometry(&self, kin: &Kinematics, g: &mut Geometry) -> Result<(), AeroError> {
         let ns = self.stations.len();

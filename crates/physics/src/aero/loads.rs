@@ -14,10 +14,39 @@
 //! (a central difference) instead of Katz & Plotkin's backward difference
 //! (Γ_kj − Γ_{k,j−1})/Δb: the backward difference is not mirror-symmetric in y, so a
 //! symmetric flow would get asymmetric loads; the central one makes the half model
-//! exact. The force acts at the ring's leading segment, the panel's quarter chord.
+//! exact.
 //!
 //! ∂Γ/∂t is the variable-step BDF2 difference of the bound strengths (first order,
 //! backward Euler, on the first step).
+//!
+//! # Where the force acts
+//! The panel force is split by the two terms of Δp, each applied where its part of
+//! the lattice's vorticity sits (the beam maps both with Eq. 5,
+//! [`Loads::for_each_point_force`]):
+//!
+//! - the vortex (Kutta–Joukowski) part ρ Q·τ γ, the first two terms, at the ring's
+//!   leading segment, the panel's quarter chord: the bound vortex of strength
+//!   Γ_kj − Γ_{k−1,j} lies there (the ¼–¾ rule, exact for the steady flat plate);
+//! - the non-circulatory part ρ ∂Γ_kj/∂t at the ring's centre, the collocation point
+//!   s = kΔs + 3Δs/4: a ring of strength Γ_kj is a doublet sheet of uniform strength,
+//!   a potential jump Δφ = Γ_kj over the ring (Katz & Plotkin §10.4, the ring–doublet
+//!   equivalence), from its leading segment to the next ring's, so ρ ∂Δφ/∂t is
+//!   centred on the ring, where the boundary condition that determines Γ_kj is
+//!   imposed.
+//!
+//! The second point matters for the flexible plate. Linearised about the flat plate
+//! in a stream U, Δp = ρ(∂_t + U∂_x)Δφ with Δφ driven by the normal wash ż + U z_x,
+//! so ρ ∂Δφ/∂t carries a term 2ρU ż_x-like in ∂_t ∂_x z (the coupling of the
+//! convective and the time derivative), which is gyroscopic: it does no net work on
+//! a standing bending wave. Applying that pressure a distance δ upstream of where
+//! its kinematics are sampled adds δ ∂_x of it, a force ∝ +ρ U δ k² ż/|k| on a
+//! bending wave of wavenumber k: a negative damping of order ρ U δ |k| per unit area,
+//! independent of the time step and largest for the shortest waves. With the whole
+//! force at the quarter chord (δ = Δs/2), the bare plate without structural damping
+//! at 10.5 m/s, 26 × 14 panels, grew its bending modes above 350 Hz at 5–15 s⁻¹ for
+//! any Δt (issue 15, item 3; `docs/robustness.md`, High bending modes). At the ring
+//! centre δ = 0: the discrete non-circulatory operator S(s_c)ᵀ ρΔA ∂_t A⁻¹ S(s_c)
+//! samples the motion and applies the pressure at the same points.
 
 /// The loads of one evaluation.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -28,15 +57,21 @@ pub struct Loads {
     pub n: usize,
     /// Force \[N\] on each bound panel, row-major (chordwise k, spanwise j), full span.
     pub force: Vec<[f64; 3]>,
+    /// The non-circulatory part ρ (∂Γ/∂t) ΔA n of each panel's force \[N\] (included
+    /// in `force`), same layout; it acts at [`Loads::ring_centre`].
+    pub rate_force: Vec<[f64; 3]>,
     /// Pressure jump Δp \[Pa\] (positive: force along the ring normal), same layout.
     pub pressure_jump: Vec<f64>,
     /// Bound ring strengths Γ [m²/s], same layout.
     pub gamma: Vec<f64>,
     /// ∂Γ/∂t [m²/s²], same layout.
     pub gamma_rate: Vec<f64>,
-    /// Material coordinate \[m\] of the application point of chordwise panel k's forces
-    /// (its quarter chord).
+    /// Material coordinate \[m\] of the application point of chordwise panel k's
+    /// vortex force `force − rate_force` (its quarter chord).
     pub station: Vec<f64>,
+    /// Material coordinate \[m\] of the application point of chordwise panel k's
+    /// non-circulatory force `rate_force` (its ring centre, the collocation point).
+    pub ring_centre: Vec<f64>,
     /// Sum of all panel forces \[N\].
     pub total: [f64; 3],
 }
@@ -47,9 +82,28 @@ impl Loads {
         self.force[k * self.n + j]
     }
 
-    /// The panel forces summed over the span per chordwise station: 2D point forces
-    /// (F_x, F_z) \[N\] at material coordinates [`Loads::station`]. The beam maps them to
-    /// generalised forces with paper Eq. (5), F = Σ_k Sᵀ(s_k) F_k.
+    /// The 2D point forces (F_x, F_z) \[N\] on the beam, summed over the span: for
+    /// each chordwise panel k, `f(station[k], vortex part)` then
+    /// `f(ring_centre[k], non-circulatory part)` (module docs, Where the force acts).
+    /// The beam maps them to generalised forces with paper Eq. (5),
+    /// F = Σ Sᵀ(s) F(s).
+    pub fn for_each_point_force(&self, mut f: impl FnMut(f64, [f64; 2])) {
+        for k in 0..self.m {
+            let (mut vortex, mut rate) = ([0.0; 2], [0.0; 2]);
+            for j in 0..self.n {
+                let (p, r) = (self.force[k * self.n + j], self.rate_force[k * self.n + j]);
+                vortex[0] += p[0] - r[0];
+                vortex[1] += p[2] - r[2];
+                rate[0] += r[0];
+                rate[1] += r[2];
+            }
+            f(self.station[k], vortex);
+            f(self.ring_centre[k], rate);
+        }
+    }
+
+    /// The panel forces summed over the span per chordwise row k: 2D forces
+    /// (F_x, F_z) \[N\] (their application points: [`Loads::for_each_point_force`]).
     pub fn section_forces(&self) -> Vec<[f64; 2]> {
         let mut out = vec![[0.0; 2]; self.m];
         self.section_forces_into(&mut out);
@@ -94,7 +148,8 @@ pub(crate) struct PanelInput {
     pub db: f64,
 }
 
-/// Δp and the force of panel (k, j) given the full-span strengths `gamma` and rates.
+/// Δp and the force of panel (k, j) given the full-span strengths `gamma` and rates,
+/// and the non-circulatory part ρ (∂Γ/∂t) ΔA n of that force.
 #[inline]
 pub(crate) fn panel(
     rho: f64,
@@ -104,7 +159,7 @@ pub(crate) fn panel(
     n: usize,
     k: usize,
     j: usize,
-) -> (f64, [f64; 3]) {
+) -> (f64, [f64; 3], [f64; 3]) {
     let g = |kk: usize, jj: usize| gamma[kk * n + jj];
     let gij = g(k, j);
     let d_i = gij - if k > 0 { g(k - 1, j) } else { 0.0 };
@@ -113,8 +168,9 @@ pub(crate) fn panel(
     let d_j = 0.5 * (right - left);
     let q_i = p.q[0] * p.tangent[0] + p.q[2] * p.tangent[1];
     let q_j = p.q[1];
-    let dp = rho * (q_i * d_i / p.dc + q_j * d_j / p.db + rate[k * n + j]);
+    let dp_rate = rho * rate[k * n + j];
+    let dp = rho * (q_i * d_i / p.dc + q_j * d_j / p.db) + dp_rate;
     let area = p.dc * p.db;
-    let f = dp * area;
-    (dp, [f * p.normal[0], 0.0, f * p.normal[1]])
+    let (f, fr) = (dp * area, dp_rate * area);
+    (dp, [f * p.normal[0], 0.0, f * p.normal[1]], [fr * p.normal[0], 0.0, fr * p.normal[1]])
 }

@@ -552,12 +552,16 @@ impl Uvlm {
         loads.n = n;
         loads.force.clear();
         loads.force.resize(m * n, [0.0; 3]);
+        loads.rate_force.clear();
+        loads.rate_force.resize(m * n, [0.0; 3]);
         loads.pressure_jump.clear();
         loads.pressure_jump.resize(m * n, 0.0);
         loads.gamma.clone_from(&w.gamma);
         loads.gamma_rate.clone_from(&w.rate);
         loads.station.clear();
         loads.station.extend_from_slice(lat.load_stations());
+        loads.ring_centre.clear();
+        loads.ring_centre.extend_from_slice(lat.ring_centre_stations());
         for t in 0..lay.size() {
             let (k, j) = lay.kj(t);
             let wv = wake_velocity(w.w_committed[t], &w.shed_unit[t * sw..(t + 1) * sw], gte);
@@ -569,12 +573,14 @@ impl Uvlm {
                 dc: g.dc[k],
                 db: y[j + 1] - y[j],
             };
-            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &w.rate, n, k, j);
+            let (dp, f, fr) = loads::panel(self.density, &inp, &w.gamma, &w.rate, n, k, j);
             loads.force[k * n + j] = f;
+            loads.rate_force[k * n + j] = fr;
             loads.pressure_jump[k * n + j] = dp;
             if lay.j0 > 0 {
                 let jm = lay.mirror(j);
                 loads.force[k * n + jm] = [f[0], -f[1], f[2]];
+                loads.rate_force[k * n + jm] = [fr[0], -fr[1], fr[2]];
                 loads.pressure_jump[k * n + jm] = dp;
             }
         }

@@ -493,13 +493,7 @@ impl Harvester {
     fn map_loads(beam: &BeamModel, uvlm: &Uvlm, out: &mut [f64]) -> f64 {
         out.fill(0.0);
         let loads = uvlm.loads();
-        for (k, x) in loads.station.iter().enumerate() {
-            let (fx, fz) = (0..loads.n).fold((0.0, 0.0), |(a, b), j| {
-                let p = loads.panel_force(k, j);
-                (a + p[0], b + p[2])
-            });
-            beam.add_point_load(*x, [fx, fz], out);
-        }
+        loads.for_each_point_force(|x, f| beam.add_point_load(x, f, out));
         loads.total[2]
     }
 
