@@ -5,9 +5,9 @@
 //! `cargo run --release -p flutter_physics --example hmode_probe -- PRESET U T_END`
 //! env: DT, M (chordwise panels), N (spanwise), RHO_INF, TIP (initial tip deflection),
 //! PRESCRIBED, PERSTEP=0|1, COUPLING (tolerance), WIN (window [s]), MODES.
+use flutter_physics::beam::damping::bending_modes;
 use flutter_physics::config::DampingConfig;
 use flutter_physics::coupled::harvester::{Harvester, StepInputs};
-use nalgebra::SymmetricEigen;
 
 fn env<T: std::str::FromStr>(k: &str) -> Option<T> {
     std::env::var(k).ok().and_then(|v| v.parse().ok())
@@ -54,41 +54,16 @@ fn main() {
     let dt = cfg.solver.time_step;
     let mut h = Harvester::new(&cfg).unwrap();
     let beam = h.beam().clone();
-    let n = beam.dim();
-    let q_ref = beam.reference();
-    // Vacuum modes at the straight reference: K φ = ω² M φ.
-    let m = beam.mass_matrix().to_dense();
-    let k = beam.tangent_stiffness(&q_ref).to_dense();
-    let l = m.clone().cholesky().expect("M spd").l();
-    let li = l.clone().try_inverse().unwrap();
-    let a = &li * &k * li.transpose();
-    let a = (&a + a.transpose()) * 0.5;
-    let eig = SymmetricEigen::new(a);
-    let mut idx: Vec<usize> = (0..n).collect();
-    idx.sort_by(|&i, &j| eig.eigenvalues[i].partial_cmp(&eig.eigenvalues[j]).unwrap());
-    // M-orthonormal mode shapes; keep the bending ones (tip z motion dominant).
-    let mut modes: Vec<(f64, nalgebra::DVector<f64>)> = Vec::new();
-    for &i in &idx {
-        let phi = li.transpose() * eig.eigenvectors.column(i);
-        let mut qq = q_ref.clone();
-        for d in 0..n {
-            qq[d] += 1e-6 * phi[d];
-        }
-        let p = beam.position(&qq, beam.length());
-        let dz = p[1].abs();
-        let dx = (p[0] - beam.length()).abs();
-        if dz > dx {
-            modes.push((eig.eigenvalues[i].max(0.0).sqrt(), phi));
-        }
-    }
-    let nm: usize = env("MODES").unwrap_or(10).min(modes.len());
-    let mphi: Vec<nalgebra::DVector<f64>> = modes[..nm].iter().map(|(_, p)| &m * p).collect();
+    // Vacuum bending modes at the straight reference (K₀φ = ω²Mφ).
+    let bending = bending_modes(&beam);
+    let nm: usize = env("MODES").unwrap_or(10).min(bending.omega.len());
+    let omega = bending.omega[..nm].to_vec();
     print!("modes [Hz]:");
-    for (w, _) in &modes[..nm] {
+    for w in &omega {
         print!(" {:.1}", w / std::f64::consts::TAU);
     }
     println!("  (ωΔt:");
-    for (w, _) in &modes[..nm] {
+    for w in &omega {
         print!(" {:.3}", w * dt);
     }
     println!(")");
@@ -112,14 +87,10 @@ fn main() {
             }
         }
         let st = &h.state().structure;
-        for (i, mp) in mphi.iter().enumerate() {
-            let w = modes[i].0;
-            let (mut aq, mut av) = (0.0, 0.0);
-            for d in 0..n {
-                aq += mp[d] * (st.q[d] - q_ref[d]);
-                av += mp[d] * st.v[d];
-            }
-            e_acc[i] += 0.5 * (av * av + w * w * aq * aq);
+        let n = beam.dim();
+        let e = bending.energies(&beam, &st.q[..n], &st.v[..n]);
+        for (acc, ei) in e_acc.iter_mut().zip(e) {
+            *acc += ei;
         }
         if s % per_win == 0 {
             rows.push((h.time(), e_acc.iter().map(|e| e / per_win as f64).collect()));
@@ -133,7 +104,7 @@ fn main() {
         sub as f64 / steps as f64
     );
     print!("{:>7}", "t_end");
-    for (w, _) in &modes[..nm] {
+    for w in &omega {
         print!(" {:>9.0}Hz", w / std::f64::consts::TAU);
     }
     println!();

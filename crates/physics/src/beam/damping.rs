@@ -36,6 +36,25 @@ impl Modes {
     pub fn frequencies_hz(&self) -> Vec<f64> {
         self.omega.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect()
     }
+
+    /// The energy ½(ẏᵢ² + ωᵢ²yᵢ²) of each mode in the state (q, v) of `model`, with
+    /// the modal coordinates yᵢ = φᵢᵀM(q − q_ref), ẏᵢ = φᵢᵀMv (the mass-normalised
+    /// shapes: Σᵢ of them is the linearised energy ½vᵀMv + ½ΔqᵀK₀Δq).
+    pub fn energies(&self, model: &BeamModel, q: &[f64], v: &[f64]) -> Vec<f64> {
+        let q_ref = model.reference();
+        let dq: Vec<f64> = q.iter().zip(&q_ref).map(|(a, b)| a - b).collect();
+        let (mut mdq, mut mv) = (vec![0.0; dq.len()], vec![0.0; v.len()]);
+        model.mass_matrix().mul_add(1.0, &dq, &mut mdq);
+        model.mass_matrix().mul_add(1.0, v, &mut mv);
+        (0..self.omega.len())
+            .map(|i| {
+                let phi = self.shapes.column(i);
+                let y: f64 = phi.iter().zip(&mdq).map(|(p, m)| p * m).sum();
+                let yd: f64 = phi.iter().zip(&mv).map(|(p, m)| p * m).sum();
+                0.5 * (yd * yd + self.omega[i] * self.omega[i] * y * y)
+            })
+            .collect()
+    }
 }
 
 /// The linear modes about the reference configuration (K₀, M).
@@ -45,6 +64,43 @@ impl Modes {
 pub fn modes(model: &BeamModel) -> Modes {
     let k0 = model.tangent_stiffness(&model.reference()).to_dense();
     modes_of(&k0, &model.mass_matrix().to_dense())
+}
+
+/// The bending modes about the reference configuration, ascending: the modes of
+/// (K₀ᵇ, M) with K₀ᵇ the bending part of the tangent
+/// ([`BeamModel::bending_stiffness_reference`]) whose shapes move the tip across the
+/// beam.
+///
+/// At the straight reference K₀ᵇφ = K₀φ for every bending mode, so these are the
+/// bending modes of [`modes`]; but there a bending mode and an axial mode of nearly
+/// equal frequency (on 6 elements: both near 3.8 kHz) can come out of the eigensolver
+/// mixed, while under K₀ᵇ the axial coordinates have no stiffness: the axial modes
+/// form a cluster at ω = 0, apart from every bending mode, whose shapes (any basis
+/// of the axial coordinates) move the tip across the beam by round-off only. The
+/// test: with the shape scaled to a largest coordinate of 1, the tip moves across by
+/// more than 1e-8 (the highest bending mode of 13 elements: ~1e-4; the axial
+/// cluster: ≤ 1e-14).
+///
+/// # Panics
+/// If M is not positive definite.
+pub fn bending_modes(model: &BeamModel) -> Modes {
+    let all = modes_of(&model.bending_stiffness_reference().to_dense(), &model.mass_matrix().to_dense());
+    let len = model.length();
+    // The reference is straight along x (z = 0) and r(X) is linear in the
+    // coordinates: the tip's z at q_ref + φ/max|φ| is the shape's.
+    let q_ref = model.reference();
+    let bending: Vec<usize> = (0..all.omega.len())
+        .filter(|&i| {
+            let phi = all.shapes.column(i);
+            let scale = 1.0 / phi.amax().max(f64::MIN_POSITIVE);
+            let q: Vec<f64> = q_ref.iter().zip(phi.iter()).map(|(r, p)| r + scale * p).collect();
+            model.position(&q, len)[1].abs() > 1e-8
+        })
+        .collect();
+    Modes {
+        omega: bending.iter().map(|&i| all.omega[i]).collect(),
+        shapes: all.shapes.select_columns(&bending),
+    }
 }
 
 /// Modes of K φ = ω² M φ (dense, symmetric, M positive definite).
@@ -120,6 +176,44 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The bending modes of a 6-element clamped-free beam: 12 (one per bending
+    /// coordinate), ascending, the first Euler–Bernoulli's (4.6932 Hz within 0.1 %,
+    /// as below), and each a mode of the full K₀ too (‖K₀φ − ω²Mφ‖ ≤ 1e-8 ‖K₀φ‖). The
+    /// modal energies of a bending state (the static deflections under a tip force and
+    /// under a uniform load, as displacement and velocity) sum to its linearised
+    /// energy ½vᵀMv + ½ΔqᵀK₀Δq (reference: the quadratic forms of the assembled
+    /// matrices).
+    #[test]
+    fn bending_modes_and_their_energies() {
+        let beam = BeamConfig { elements: 6, ..BeamConfig::paper_default() };
+        let model =
+            BeamModel::new(&beam, &PatchConfig { length: 0.0, ..PatchConfig::paper_default() }).unwrap();
+        let md = bending_modes(&model);
+        assert_eq!(md.omega.len(), 12, "beam::damping: bending modes of 6 elements");
+        assert!(md.omega.windows(2).all(|w| w[0] <= w[1]), "beam::damping: not ascending");
+        let f1 = md.frequencies_hz()[0];
+        assert!(((f1 - 4.6932) / 4.6932).abs() < 1e-3, "beam::damping: f₁ = {f1} Hz");
+        let q_ref = model.reference();
+        let m = model.mass_matrix().to_dense();
+        let k = model.tangent_stiffness(&q_ref).to_dense();
+        for (i, w) in md.omega.iter().enumerate() {
+            let phi = md.shapes.column(i);
+            let kphi = &k * phi;
+            let r = &kphi - w * w * (&m * phi);
+            assert!(r.norm() <= 1e-8 * kphi.norm(), "beam::damping: bending mode {i} is not a mode of K₀");
+        }
+        let solve = |f: Vec<f64>| k.clone().lu().solve(&nalgebra::DVector::from_vec(f)).unwrap();
+        let dq = 1e-3 * solve(model.tip_load([0.0, 1.0]));
+        let v = 1e-1 * solve(model.distributed_load([0.0, 1.0]));
+        let q: Vec<f64> = q_ref.iter().zip(dq.iter()).map(|(a, b)| a + b).collect();
+        let expected = 0.5 * v.dot(&(&m * &v)) + 0.5 * dq.dot(&(&k * &dq));
+        let sum: f64 = md.energies(&model, &q, v.as_slice()).iter().sum();
+        assert!(
+            (sum / expected - 1.0).abs() < 1e-9,
+            "beam::damping: Σ modal energies {sum:e} against {expected:e}"
+        );
     }
 
     #[test]

@@ -5,3 +5,4 @@
 mod aero;
 mod beam;
 mod coupled;
+mod high_modes;
