@@ -29,24 +29,29 @@
 //!   Γ_kj − Γ_{k−1,j} lies there (the ¼–¾ rule, exact for the steady flat plate);
 //! - the non-circulatory part ρ ∂Γ_kj/∂t at the ring's centre, the collocation point
 //!   s = kΔs + 3Δs/4: a ring of strength Γ_kj is a doublet sheet of uniform strength,
-//!   a potential jump Δφ = Γ_kj over the ring (Katz & Plotkin §10.4, the ring–doublet
-//!   equivalence), from its leading segment to the next ring's, so ρ ∂Δφ/∂t is
+//!   a potential jump Δφ = Γ_kj over the ring (Katz & Plotkin ch. 10: a
+//!   constant-strength doublet panel is the vortex ring on its edges), from its
+//!   leading segment to the next ring's, so ρ ∂Δφ/∂t is
 //!   centred on the ring, where the boundary condition that determines Γ_kj is
 //!   imposed.
 //!
 //! The second point matters for the flexible plate. Linearised about the flat plate
-//! in a stream U, Δp = ρ(∂_t + U∂_x)Δφ with Δφ driven by the normal wash ż + U z_x,
-//! so ρ ∂Δφ/∂t carries a term 2ρU ż_x-like in ∂_t ∂_x z (the coupling of the
-//! convective and the time derivative), which is gyroscopic: it does no net work on
-//! a standing bending wave. Applying that pressure a distance δ upstream of where
-//! its kinematics are sampled adds δ ∂_x of it, a force ∝ +ρ U δ k² ż/|k| on a
-//! bending wave of wavenumber k: a negative damping of order ρ U δ |k| per unit area,
-//! independent of the time step and largest for the shortest waves. With the whole
-//! force at the quarter chord (δ = Δs/2), the bare plate without structural damping
-//! at 10.5 m/s, 26 × 14 panels, grew its bending modes above 350 Hz at 5–15 s⁻¹ for
-//! any Δt (issue 15, item 3; `docs/robustness.md`, High bending modes). At the ring
-//! centre δ = 0: the discrete non-circulatory operator S(s_c)ᵀ ρΔA ∂_t A⁻¹ S(s_c)
-//! samples the motion and applies the pressure at the same points.
+//! in a stream U, Δp = ρ(∂_t + U∂_x)Δφ with Δφ set by the normal wash ż + U z_x, so
+//! ρ ∂Δφ/∂t has a term in ∂_t∂_x z (the convective derivative of the wash and the
+//! time derivative of the pressure together) that is gyroscopic: it does no net
+//! work on a bending wave. Applied a distance δ upstream of the point where its
+//! kinematics are sampled, it gains δ ∂_x of itself, a force along ż of order
+//! ρ U δ |k| per unit area on a wave of wavenumber k: a negative damping,
+//! independent of the time step, growing with k and with the panel length. With the
+//! whole force at the quarter chord (δ = Δs/2) the bare undamped plate grew its
+//! bending modes above ~150 Hz below the flutter onset at up to 18 s⁻¹ (issue 15,
+//! item 3); at the ring centre (δ = 0) the motion is sampled and the pressure applied
+//! at the same points, and every bending mode above the flutter band decays
+//! (measurements and the eliminated alternatives: `docs/robustness.md`, High bending
+//! modes without damping). The price, measured there: the flutter limit cycle on a
+//! given lattice moves (at 17 m/s, 26 × 14 panels: RMS voltage −16 %); both
+//! placements converge to the same limit with the panel count, the quarter chord
+//! faster.
 
 /// The loads of one evaluation.
 #[derive(Clone, Debug, Default, PartialEq)]

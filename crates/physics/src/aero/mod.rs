@@ -22,9 +22,10 @@
 //!     // stations for its trial state; evaluate() may be called any number of times.
 //!     let kin = Kinematics::rigid_plate(&stations, 0.0, 0.0, 0.05, 0.0, 0.0);
 //!     let loads = uvlm.evaluate(&kin, [cfg.fluid.flow_speed, 0.0, 0.0], dt).unwrap();
-//!     // 2D point forces (F_x, F_z) at material coordinates loads.station(k):
-//!     // the beam adds Sᵀ(s_k) F_k (paper Eq. 5).
-//!     let _f = loads.section_forces();
+//!     // 2D point forces (F_x, F_z) at material coordinates s (the vortex part at
+//!     // the quarter chords, ρ∂Γ/∂t at the ring centres): the beam adds Sᵀ(s) F
+//!     // (paper Eq. 5).
+//!     loads.for_each_point_force(|_s, _f| {});
 //!     uvlm.commit().unwrap(); // accept the last evaluation
 //! }
 //! let saved = uvlm.state().clone(); // serde-serialisable; set_state() restores it
