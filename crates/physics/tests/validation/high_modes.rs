@@ -1,6 +1,9 @@
 //! Issue 15, item 3: a coupled step stable without help from damping. With the
 //! structural damping off, below the flutter onset, no bending mode above the flutter
-//! band grows, on every preset's lattice and step.
+//! band grows, on every preset's lattice and step. The reference is the run's own
+//! earlier state (a mode's energy in an early window), not a computed value; the
+//! cause that the test guards and the measurements: `docs/robustness.md`, High
+//! bending modes without damping.
 
 use flutter_physics::beam::damping::bending_modes;
 use flutter_physics::config::DampingConfig;
@@ -96,26 +99,31 @@ fn assert_no_high_mode_grows(name: &str, early: (f64, f64), late: (f64, f64)) {
     );
 }
 
-/// `coarse` (12 × 4 panels, 6 elements, Δt = 2e-4 s): before the ∂Γ/∂t pressure was
-/// applied at the ring centres (`aero::loads`), its modes 3–7 grew at 6–18 1/s.
+/// `coarse` (12 × 4 panels, 6 elements, Δt = 2e-4 s). Measured: σ from −7.7 to
+/// −28.6 1/s; with ρ ∂Γ/∂t at the quarter chords (before `aero::loads` applied it at
+/// the ring centres) modes 3–9 grew at +1.1 to +18.4 1/s.
 #[test]
 fn coarse_high_modes_do_not_grow_undamped() {
     assert_no_high_mode_grows("coarse", (0.02, 0.04), (0.18, 0.2));
 }
 
 /// `fast` (12 × 14 panels, prescribed wake, lattice once per step, Δt = 5e-4 s).
+/// Quarter chords: modes 3–7 grew at up to +9.2 1/s.
 #[test]
 fn fast_high_modes_do_not_grow_undamped() {
     assert_no_high_mode_grows("fast", (0.02, 0.04), (0.18, 0.2));
 }
 
-/// `medium` (26 × 14 panels, free wake, Δt = 2e-4 s).
+/// `medium` (26 × 14 panels, free wake, Δt = 2e-4 s). Measured: σ from −5.9 to
+/// −22.8 1/s; quarter chords: modes 4–8 grew at up to +5.5 1/s.
 #[test]
 fn medium_high_modes_do_not_grow_undamped() {
     assert_no_high_mode_grows("medium", (0.02, 0.04), (0.18, 0.2));
 }
 
-/// `paper` (52 × 14 panels, free wake, Δt = 1e-4 s), on a short window (its cost).
+/// `paper` (52 × 14 panels, free wake, Δt = 1e-4 s), on a short window (its cost:
+/// 45 s of CPU). Measured: σ from −4.0 to −40 1/s; quarter chords: modes 6–9 grew
+/// at up to +3.3 1/s.
 #[test]
 fn paper_high_modes_do_not_grow_undamped() {
     assert_no_high_mode_grows("paper", (0.02, 0.04), (0.08, 0.1));
