@@ -4,7 +4,9 @@
 //!
 //! `cargo run --release -p flutter_physics --example hmode_probe -- PRESET U T_END`
 //! env: DT, M (chordwise panels), N (spanwise), RHO_INF, TIP (initial tip deflection),
-//! PRESCRIBED, PERSTEP=0|1, COUPLING (tolerance), WIN (window [s]), MODES.
+//! PRESCRIBED or FREE (wake), PERSTEP=0|1, COUPLING (tolerance), RHO (air density),
+//! WIN (window [s]), MODES (how many bending modes to print).
+//! Measurements: `docs/robustness.md`, High bending modes without damping.
 use flutter_physics::beam::damping::bending_modes;
 use flutter_physics::config::DampingConfig;
 use flutter_physics::coupled::harvester::{Harvester, StepInputs};
