@@ -5,7 +5,8 @@
 //! `cargo run --release -p flutter_physics --example hmode_probe -- PRESET U T_END`
 //! env: DT, M (chordwise panels), N (spanwise), RHO_INF, TIP (initial tip deflection),
 //! PRESCRIBED or FREE (wake), PERSTEP=0|1, COUPLING (tolerance), RHO (air density),
-//! WIN (window [s]), MODES (how many bending modes to print).
+//! WIN (window [s]), MODES (how many bending modes to print), RING (the
+//! non-circulatory force at the ring centres: `aero.added_mass_at_ring_centre`).
 //! Measurements: `docs/robustness.md`, High bending modes without damping.
 use flutter_physics::beam::damping::bending_modes;
 use flutter_physics::config::DampingConfig;
@@ -26,6 +27,9 @@ fn main() {
     cfg.excitation.force = 0.0;
     cfg.initial.tip_deflection = env("TIP").unwrap_or(1e-3);
     cfg.fluid.flow_speed = u;
+    // RING=1: the non-circulatory force at the ring centres (the option that keeps
+    // the high modes stable); without it the default quarter chord.
+    cfg.aero.added_mass_at_ring_centre = std::env::var("RING").is_ok();
     if let Some(v) = env("DT") {
         cfg.solver.time_step = v;
     }

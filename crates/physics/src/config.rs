@@ -519,6 +519,18 @@ pub struct AeroConfig {
     /// The paper's model (false) rebuilds it for every trial geometry; the `fast`
     /// preset sets it (the AIC is about half of an evaluation's cost there).
     pub lattice_per_step: bool,
+    /// Apply each panel's non-circulatory force ρ (∂Γ/∂t) ΔA n at its ring's centre
+    /// (the collocation point) instead of, with the vortex force, at its quarter
+    /// chord ([`crate::aero::loads`], Where the force acts). The ring centre is
+    /// where the ring's potential jump is centred: with it the bending modes above
+    /// the flutter band decay without structural damping on every preset, while the
+    /// quarter chord makes them grow (issue 15, item 3; `docs/robustness.md`, High
+    /// bending modes without damping). Off by default: on a given lattice it lowers
+    /// the flutter limit cycle (17 m/s, `paper`: f −1.0 %, RMS tip −4.5 %, RMS V
+    /// −8.3 %), both placements converge to the same limit with the panel count, the
+    /// quarter chord faster, and the presets' accuracy against `paper` was tuned
+    /// with the quarter chord.
+    pub added_mass_at_ring_centre: bool,
 }
 
 impl Default for AeroConfig {
@@ -541,6 +553,7 @@ impl AeroConfig {
             symmetric: true,
             max_wake_rows: 400,
             lattice_per_step: false,
+            added_mass_at_ring_centre: false,
         }
     }
 }

@@ -20,9 +20,10 @@
 //! backward Euler, on the first step).
 //!
 //! # Where the force acts
-//! The panel force is split by the two terms of Δp, each applied where its part of
-//! the lattice's vorticity sits (the beam maps both with Eq. 5,
-//! [`Loads::for_each_point_force`]):
+//! By default the whole panel force acts at the quarter chord (the ring's leading
+//! segment). With `aero.added_mass_at_ring_centre` it is split by the two terms of
+//! Δp, each applied where its part of the lattice's vorticity sits (the beam maps
+//! both with Eq. 5, [`Loads::for_each_point_force`]):
 //!
 //! - the vortex (Kutta–Joukowski) part ρ Q·τ γ, the first two terms, at the ring's
 //!   leading segment, the panel's quarter chord: the bound vortex of strength
@@ -51,7 +52,9 @@
 //! modes without damping). The price, measured there: the flutter limit cycle on a
 //! given lattice moves (at 17 m/s, 26 × 14 panels: RMS voltage −16 %); both
 //! placements converge to the same limit with the panel count, the quarter chord
-//! faster.
+//! faster. That is why the ring centre is an option and not yet the default: the
+//! presets' accuracy against `paper` was found with the quarter chord, and with the
+//! default their high bending modes are held down only by the Rayleigh β.
 
 /// The loads of one evaluation.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -75,7 +78,9 @@ pub struct Loads {
     /// vortex force `force − rate_force` (its quarter chord).
     pub station: Vec<f64>,
     /// Material coordinate \[m\] of the application point of chordwise panel k's
-    /// non-circulatory force `rate_force` (its ring centre, the collocation point).
+    /// non-circulatory force `rate_force` (its ring centre, the collocation point)
+    /// with `aero.added_mass_at_ring_centre`; empty without it (the whole force at
+    /// `station`).
     pub ring_centre: Vec<f64>,
     /// Sum of all panel forces \[N\].
     pub total: [f64; 3],
@@ -88,11 +93,22 @@ impl Loads {
     }
 
     /// The 2D point forces (F_x, F_z) \[N\] on the beam, summed over the span: for
-    /// each chordwise panel k, `f(station[k], vortex part)` then
-    /// `f(ring_centre[k], non-circulatory part)` (module docs, Where the force acts).
+    /// each chordwise panel k, `f(station[k], whole force)`, or with the ring centres
+    /// `f(station[k], vortex part)` then `f(ring_centre[k], non-circulatory part)`
+    /// (module docs, Where the force acts).
     /// The beam maps them to generalised forces with paper Eq. (5),
     /// F = Σ Sᵀ(s) F(s).
     pub fn for_each_point_force(&self, mut f: impl FnMut(f64, [f64; 2])) {
+        if self.ring_centre.is_empty() {
+            for (k, x) in self.station.iter().enumerate() {
+                let (fx, fz) = (0..self.n).fold((0.0, 0.0), |(a, b), j| {
+                    let p = self.panel_force(k, j);
+                    (a + p[0], b + p[2])
+                });
+                f(*x, [fx, fz]);
+            }
+            return;
+        }
         for k in 0..self.m {
             let (mut vortex, mut rate) = ([0.0; 2], [0.0; 2]);
             for j in 0..self.n {
@@ -173,9 +189,8 @@ pub(crate) fn panel(
     let d_j = 0.5 * (right - left);
     let q_i = p.q[0] * p.tangent[0] + p.q[2] * p.tangent[1];
     let q_j = p.q[1];
-    let dp_rate = rho * rate[k * n + j];
-    let dp = rho * (q_i * d_i / p.dc + q_j * d_j / p.db) + dp_rate;
+    let dp = rho * (q_i * d_i / p.dc + q_j * d_j / p.db + rate[k * n + j]);
     let area = p.dc * p.db;
-    let (f, fr) = (dp * area, dp_rate * area);
+    let (f, fr) = (dp * area, rho * rate[k * n + j] * area);
     (dp, [f * p.normal[0], 0.0, f * p.normal[1]], [fr * p.normal[0], 0.0, fr * p.normal[1]])
 }

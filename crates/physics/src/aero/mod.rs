@@ -22,9 +22,9 @@
 //!     // stations for its trial state; evaluate() may be called any number of times.
 //!     let kin = Kinematics::rigid_plate(&stations, 0.0, 0.0, 0.05, 0.0, 0.0);
 //!     let loads = uvlm.evaluate(&kin, [cfg.fluid.flow_speed, 0.0, 0.0], dt).unwrap();
-//!     // 2D point forces (F_x, F_z) at material coordinates s (the vortex part at
-//!     // the quarter chords, ρ∂Γ/∂t at the ring centres): the beam adds Sᵀ(s) F
-//!     // (paper Eq. 5).
+//!     // 2D point forces (F_x, F_z) at material coordinates s (the quarter chords;
+//!     // with aero.added_mass_at_ring_centre ρ∂Γ/∂t at the ring centres): the beam
+//!     // adds Sᵀ(s) F (paper Eq. 5).
 //!     loads.for_each_point_force(|_s, _f| {});
 //!     uvlm.commit().unwrap(); // accept the last evaluation
 //! }

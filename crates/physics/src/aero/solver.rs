@@ -146,6 +146,8 @@ pub struct Uvlm {
     wake_length: f64,
     max_wake_rows: usize,
     free_wake: bool,
+    /// `aero.added_mass_at_ring_centre`: where the loads put ρ ∂Γ/∂t.
+    added_mass_at_ring_centre: bool,
     direct_aic: bool,
     state: AeroState,
     work: Work,
@@ -170,6 +172,7 @@ impl Uvlm {
             wake_length: aero.wake_length,
             max_wake_rows: aero.max_wake_rows,
             free_wake: aero.free_wake,
+            added_mass_at_ring_centre: aero.added_mass_at_ring_centre,
             direct_aic: false,
             state: AeroState::initial(m, n),
             work: Work::default(),
@@ -561,7 +564,9 @@ impl Uvlm {
         loads.station.clear();
         loads.station.extend_from_slice(lat.load_stations());
         loads.ring_centre.clear();
-        loads.ring_centre.extend_from_slice(lat.ring_centre_stations());
+        if self.added_mass_at_ring_centre {
+            loads.ring_centre.extend_from_slice(lat.ring_centre_stations());
+        }
         for t in 0..lay.size() {
             let (k, j) = lay.kj(t);
             let wv = wake_velocity(w.w_committed[t], &w.shed_unit[t * sw..(t + 1) * sw], gte);

@@ -1,6 +1,8 @@
 //! Issue 15, item 3: a coupled step stable without help from damping. With the
 //! structural damping off, below the flutter onset, no bending mode above the flutter
-//! band grows, on every preset's lattice and step. The reference is the run's own
+//! band grows, on every preset's lattice and step, with the non-circulatory force at
+//! the ring centres (`aero.added_mass_at_ring_centre`; with the default quarter chord
+//! these four tests fail: 3–9 modes grow at up to +3.3 … +18 s⁻¹). The reference is the run's own
 //! earlier state (a mode's energy in an early window), not a computed value; the
 //! cause that the test guards and the measurements: `docs/robustness.md`, High
 //! bending modes without damping.
@@ -36,6 +38,7 @@ fn window_energies(name: &str, early: (f64, f64), late: (f64, f64)) -> (Vec<f64>
     cfg.excitation.force = 0.0;
     cfg.initial.tip_deflection = 1e-3;
     cfg.fluid.flow_speed = FLOW_SPEED;
+    cfg.aero.added_mass_at_ring_centre = true;
     let mut h = Harvester::new(&cfg).unwrap();
     let beam = h.beam().clone();
     let modes = bending_modes(&beam);
