@@ -146,6 +146,8 @@ pub struct Uvlm {
     wake_length: f64,
     max_wake_rows: usize,
     free_wake: bool,
+    /// `aero.added_mass_at_ring_centre`: where the loads put ρ ∂Γ/∂t.
+    added_mass_at_ring_centre: bool,
     direct_aic: bool,
     state: AeroState,
     work: Work,
@@ -170,6 +172,7 @@ impl Uvlm {
             wake_length: aero.wake_length,
             max_wake_rows: aero.max_wake_rows,
             free_wake: aero.free_wake,
+            added_mass_at_ring_centre: aero.added_mass_at_ring_centre,
             direct_aic: false,
             state: AeroState::initial(m, n),
             work: Work::default(),
@@ -552,12 +555,18 @@ impl Uvlm {
         loads.n = n;
         loads.force.clear();
         loads.force.resize(m * n, [0.0; 3]);
+        loads.rate_force.clear();
+        loads.rate_force.resize(m * n, [0.0; 3]);
         loads.pressure_jump.clear();
         loads.pressure_jump.resize(m * n, 0.0);
         loads.gamma.clone_from(&w.gamma);
         loads.gamma_rate.clone_from(&w.rate);
         loads.station.clear();
         loads.station.extend_from_slice(lat.load_stations());
+        loads.ring_centre.clear();
+        if self.added_mass_at_ring_centre {
+            loads.ring_centre.extend_from_slice(lat.ring_centre_stations());
+        }
         for t in 0..lay.size() {
             let (k, j) = lay.kj(t);
             let wv = wake_velocity(w.w_committed[t], &w.shed_unit[t * sw..(t + 1) * sw], gte);
@@ -569,12 +578,14 @@ impl Uvlm {
                 dc: g.dc[k],
                 db: y[j + 1] - y[j],
             };
-            let (dp, f) = loads::panel(self.density, &inp, &w.gamma, &w.rate, n, k, j);
+            let (dp, f, fr) = loads::panel(self.density, &inp, &w.gamma, &w.rate, n, k, j);
             loads.force[k * n + j] = f;
+            loads.rate_force[k * n + j] = fr;
             loads.pressure_jump[k * n + j] = dp;
             if lay.j0 > 0 {
                 let jm = lay.mirror(j);
                 loads.force[k * n + jm] = [f[0], -f[1], f[2]];
+                loads.rate_force[k * n + jm] = [fr[0], -fr[1], fr[2]];
                 loads.pressure_jump[k * n + jm] = dp;
             }
         }
