@@ -1003,6 +1003,12 @@ pub static VARIABLES: &[Variable] = &[
         "build the lattice's influence matrix once per time step instead of at every coupling sub-iteration (the fast preset's)",
         aero.lattice_per_step
     ),
+    boolean!(
+        810,
+        "aero.added_mass_at_ring_centre",
+        "apply the non-circulatory pressure at the ring centres (keeps the bending modes above the flutter band stable without structural damping; lowers the limit cycle on a given lattice: docs/robustness.md)",
+        aero.added_mass_at_ring_centre
+    ),
     count!(
         807,
         "aero.max_wake_rows",
