@@ -6,7 +6,8 @@ same case (chord 1, U = 1, rho = 1, aspect ratio A, M chordwise and N spanwise p
 U dt = c/M, the same number of wake rows) and prints, for each case, the mid-span lift's
 amplitude and phase (least-squares fit over the last period, phase against the plunge
 displacement) of both codes, Theodorsen's where the amplitude is small, and for the free
-wake the difference of the mid-span wake lines z(x) after the last step.
+wake the difference in z of the mid-span wake lines after the last step, line by line,
+between the codes and against each code's prescribed wake.
 
 SHARPy's plate stays in place and sees the plunge as a uniform, time-varying vertical
 inflow w = -dh/dt (its `GustVelocityField`, 'time varying global', added to the free
@@ -243,8 +244,8 @@ def main():
             print(" | ".join(row), flush=True)
     print()
     print("| case | lift amplitude ours / SHARPy (/ Theodorsen) | ours/SHARPy − 1 | phase ours / SHARPy "
-          "(/ Theodorsen) | ours − SHARPy | wake |z_ours − z_SHARPy| [c], max all lines / first period | "
-          "free − prescribed wake, max |Δz| [c], all / first period: ours; SHARPy | within tolerance |")
+          "(/ Theodorsen) | ours − SHARPy | wake, max Δz ours − SHARPy [c], all lines / first period | "
+          "free − prescribed wake, max Δz [c], all / first period: ours; SHARPy | within tolerance |")
     print("|---|---|---|---|---|---|---|---|")
     for row in rows:
         print("| " + " | ".join(row) + " |")
