@@ -141,19 +141,21 @@ def run_sharpy(case, workdir):
         data = sharpy.sharpy_main.main(["", os.path.join(workdir, name + ".sharpy")])
 
     db = case["ar"] / n
-    t, lift = [], []
+    t, lift, unsteady = [], [], []
     # DynamicUVLM solves step ts in place in timestep_info[ts - 1] (and appends a copy,
     # which the next step overwrites in place): step ts's solution is timestep_info[ts - 1].
     info = data.aero.timestep_info
     assert len(info) == steps + 1
     for ts in range(1, steps + 1):
         step = info[ts - 1]
-        fz = 0.0
+        fz, fu = 0.0, 0.0
         for s in range(len(step.zeta)):
             mid = np.abs(step.zeta[s][1, 0, :]) < 1e-9
-            fz += (step.forces[s][2][:, mid].sum() + step.dynamic_forces[s][2][:, mid].sum())
+            fz += step.forces[s][2][:, mid].sum()
+            fu += step.dynamic_forces[s][2][:, mid].sum()
         t.append(ts * dt)
-        lift.append(fz / db)
+        lift.append((fz + fu) / db)
+        unsteady.append(fu / db)
     last = info[steps - 1]
     s0 = 0
     mid = np.abs(last.zeta[s0][1, 0, :]) < 1e-9
@@ -161,6 +163,7 @@ def run_sharpy(case, workdir):
     h_end = h0 * math.sin(omega * steps * dt)
     line = last.zeta_star[s0][:, :, mid][:, :, 0]
     wake = np.column_stack([line[0] - x_te, line[2] + h_end])
+    case["sharpy_unsteady_lift"] = np.array(unsteady)  # its dGamma/dt part (sharpy_gamma_dot.py)
     return np.array(t), np.array(lift), wake
 
 
