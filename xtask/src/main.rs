@@ -308,9 +308,14 @@ fn python_tests(fmu: &Path) -> Result<(), String> {
     let python = python_venv()?;
     eprintln!("\n==> pytest tests/python");
     let status = Command::new(&python)
-        // The tests are independent and CPU-bound: one worker per core (pytest-xdist)
-        // runs them side by side, the slowest file's four cases on different workers.
-        .args(["-m", "pytest", "-v", "-n", "auto", "tests/python"])
+        // The tests are independent and CPU-bound: one worker per core (pytest-xdist,
+        // work stealing: the slowest file's four cases and the Norton-port sweep go to
+        // whichever worker is free), each FMU on one thread so that the workers, not
+        // rayon inside each instance, share the cores (measured on 2 cores, 63 tests:
+        // 682 s, against 1262 s with two threads per FMU and xdist's default
+        // distribution, 964 s with one thread and that distribution).
+        .args(["-m", "pytest", "-v", "-n", "auto", "--dist", "worksteal", "tests/python"])
+        .env("RAYON_NUM_THREADS", "1")
         .current_dir(root())
         .env("FLUTTER_HARVESTER_FMU", fmu)
         .env("PATH", venv_path(&python))
