@@ -66,7 +66,8 @@ pub struct Loads {
     /// Force \[N\] on each bound panel, row-major (chordwise k, spanwise j), full span.
     pub force: Vec<[f64; 3]>,
     /// The non-circulatory part ρ (∂Γ/∂t) ΔA n of each panel's force \[N\] (included
-    /// in `force`), same layout; it acts at [`Loads::ring_centre`].
+    /// in `force`), same layout; it acts at [`Loads::ring_centre`]. Empty without
+    /// `aero.added_mass_at_ring_centre` (then the whole force acts at `station`).
     pub rate_force: Vec<[f64; 3]>,
     /// Pressure jump Δp \[Pa\] (positive: force along the ring normal), same layout.
     pub pressure_jump: Vec<f64>,

@@ -555,8 +555,12 @@ impl Uvlm {
         loads.n = n;
         loads.force.clear();
         loads.force.resize(m * n, [0.0; 3]);
+        // The non-circulatory part is kept apart only where it acts elsewhere.
+        let split = self.added_mass_at_ring_centre;
         loads.rate_force.clear();
-        loads.rate_force.resize(m * n, [0.0; 3]);
+        if split {
+            loads.rate_force.resize(m * n, [0.0; 3]);
+        }
         loads.pressure_jump.clear();
         loads.pressure_jump.resize(m * n, 0.0);
         loads.gamma.clone_from(&w.gamma);
@@ -564,7 +568,7 @@ impl Uvlm {
         loads.station.clear();
         loads.station.extend_from_slice(lat.load_stations());
         loads.ring_centre.clear();
-        if self.added_mass_at_ring_centre {
+        if split {
             loads.ring_centre.extend_from_slice(lat.ring_centre_stations());
         }
         for t in 0..lay.size() {
@@ -580,12 +584,16 @@ impl Uvlm {
             };
             let (dp, f, fr) = loads::panel(self.density, &inp, &w.gamma, &w.rate, n, k, j);
             loads.force[k * n + j] = f;
-            loads.rate_force[k * n + j] = fr;
+            if split {
+                loads.rate_force[k * n + j] = fr;
+            }
             loads.pressure_jump[k * n + j] = dp;
             if lay.j0 > 0 {
                 let jm = lay.mirror(j);
                 loads.force[k * n + jm] = [f[0], -f[1], f[2]];
-                loads.rate_force[k * n + jm] = [fr[0], -fr[1], fr[2]];
+                if split {
+                    loads.rate_force[k * n + jm] = [fr[0], -fr[1], fr[2]];
+                }
                 loads.pressure_jump[k * n + jm] = dp;
             }
         }
