@@ -24,7 +24,8 @@
 //! the blob, checks every value as a setter would, and replaces `self` only when
 //! all of it is valid. A restored model continues bit-identically.
 
-use crate::variables::{self, Access, Inputs, LoadKind, Outputs, Parameters, ValueReference, Variable};
+use crate::variables::{self, Access, Inputs, Outputs, Parameters, ValueReference, Variable};
+use flutter_physics::config::StorageLoadKind;
 use flutter_physics::piezo::rectifier::{Rectifier, RectifierState};
 use fmi2_slave::state::{self, Reader, Writer};
 pub use fmi2_slave::{ModelError, Phase};
@@ -101,8 +102,8 @@ impl Model {
     fn initial_state(&self) -> RectifierState {
         let v_st = self.params.initial_storage_voltage;
         let load_on = match self.params.load_kind {
-            LoadKind::Resistive => true,
-            LoadKind::Threshold => v_st > self.params.v_on,
+            StorageLoadKind::Resistive => true,
+            StorageLoadKind::Threshold => v_st > self.params.v_on,
         };
         RectifierState { v: 0.0, v_st, load_on }
     }
@@ -215,7 +216,7 @@ impl Model {
                 variables::check_real(v, get(p)).map_err(ModelError::Invalid)?;
             }
         }
-        if p.load_kind == LoadKind::Threshold && p.v_off >= p.v_on {
+        if p.load_kind == StorageLoadKind::Threshold && p.v_off >= p.v_on {
             return invalid(format!(
                 "load.v_off = {} V must be below load.v_on = {} V (the threshold load's hysteresis)",
                 p.v_off, p.v_on

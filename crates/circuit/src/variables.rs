@@ -18,7 +18,7 @@
 //!   on the parameters only (V = 0, V_st = `storage.initial_voltage`).
 
 use flutter_physics::beam::model::BeamModel;
-use flutter_physics::config::HarvesterConfig;
+use flutter_physics::config::{HarvesterConfig, StorageLoadKind};
 use flutter_physics::piezo::patch::Patch;
 use flutter_physics::piezo::rectifier::{BOLTZMANN, Diode, ELEMENTARY_CHARGE, Load};
 use fmi2_slave::description::{
@@ -38,15 +38,6 @@ pub const MODEL_IDENTIFIER: &str = "flutter_circuit";
 pub const MODEL_DESCRIPTION_PATH: &str = "modelDescription/FlutterCircuit.xml";
 /// `DefaultExperiment`: start, stop, step \[s\].
 pub const DEFAULT_EXPERIMENT: [f64; 3] = [0.0, 2.0, 1e-4];
-
-/// The kind of load on the storage.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LoadKind {
-    /// `load.resistance` across the storage.
-    Resistive,
-    /// `load.on_resistance`, switched by `load.v_on` / `load.v_off`.
-    Threshold,
-}
 
 /// The circuit's parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,7 +59,7 @@ pub struct Parameters {
     /// Junction temperature \[K\].
     pub temperature: f64,
     /// The load kind.
-    pub load_kind: LoadKind,
+    pub load_kind: StorageLoadKind,
     /// R_L \[Ω\].
     pub load_resistance: f64,
     /// R_on \[Ω\].
@@ -101,7 +92,7 @@ impl Default for Parameters {
             emission_coefficient: d.emission_coefficient,
             parallel_resistance: d.parallel_resistance,
             temperature: 300.15,
-            load_kind: LoadKind::Resistive,
+            load_kind: StorageLoadKind::Resistive,
             load_resistance: 1e7,
             on_resistance: 1e5,
             v_on: 3.3,
@@ -125,8 +116,8 @@ impl Parameters {
     /// The load of these parameters.
     pub fn load(&self) -> Load {
         match self.load_kind {
-            LoadKind::Resistive => Load::Resistive { resistance: self.load_resistance },
-            LoadKind::Threshold => {
+            StorageLoadKind::Resistive => Load::Resistive { resistance: self.load_resistance },
+            StorageLoadKind::Threshold => {
                 Load::Threshold { on_resistance: self.on_resistance, v_on: self.v_on, v_off: self.v_off }
             }
         }
@@ -380,11 +371,11 @@ pub static VARIABLES: &[Variable] = &[
         access: Access::Enum(
             &LOAD_KIND,
             |p: &Parameters| match p.load_kind {
-                LoadKind::Resistive => 1,
-                LoadKind::Threshold => 2,
+                StorageLoadKind::Resistive => 1,
+                StorageLoadKind::Threshold => 2,
             },
             |p: &mut Parameters, v: i32| {
-                p.load_kind = if v == 2 { LoadKind::Threshold } else { LoadKind::Resistive };
+                p.load_kind = if v == 2 { StorageLoadKind::Threshold } else { StorageLoadKind::Resistive };
             },
         ),
     },

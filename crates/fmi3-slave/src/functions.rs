@@ -331,8 +331,8 @@ pub unsafe fn get_float64<S: Fmi3Slave>(
             let total: usize = vrs.iter().map(|&v| count::<S>(v)).sum();
             if total != n_values {
                 return Err(ModelError::Invalid(format!(
-                    "nValues = {n_values}, but the {nvr} value references have {total} values (an array counts \
-                     all its elements)"
+                    "nValues = {n_values}, but value references {vrs:?} hold {total} value(s) in all (an \
+                     array counts all its elements)"
                 )));
             }
             let out = slice_out(values, n_values, "values")?;

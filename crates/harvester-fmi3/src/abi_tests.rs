@@ -323,11 +323,8 @@ fn values_are_checked_against_their_fmi3_type_and_count() {
     let tip = [vr("tip_displacement")];
     let mut x = [0.0f64; 2];
     assert_eq!(unsafe { fmi3GetFloat64(a.c, tip.as_ptr(), 1, x.as_mut_ptr(), 2) }, FMI3_ERROR);
-    assert!(
-        a.last_error().contains("nValues = 2, but the 1 value references have 1 values"),
-        "{}",
-        a.last_error()
-    );
+    let want = format!("nValues = 2, but value references [{}] hold 1 value(s) in all", tip[0]);
+    assert!(a.last_error().contains(&want), "{}", a.last_error());
     assert_eq!(unsafe { fmi3Reset(a.c) }, FMI3_OK);
     a.initialize(0.0);
     let mut f = [0f32];
@@ -430,5 +427,5 @@ fn beam_shape_is_the_probe_at_its_stations() {
     assert_ne!(a.reals(&[vr("tip_displacement")])[0], 0.0, "the beam moves");
     let mut one = [0.0];
     assert_eq!(unsafe { fmi3GetFloat64(a.c, shape.as_ptr(), 1, one.as_mut_ptr(), 1) }, FMI3_ERROR);
-    assert!(a.last_error().contains("have 21 values"), "{}", a.last_error());
+    assert!(a.last_error().contains("hold 21 value(s) in all"), "{}", a.last_error());
 }
