@@ -33,8 +33,9 @@ from .settle import Settings, is_settled, relative_change
 #: fmi2Status codes (FMI 2.0 standard).
 FMI2_DISCARD = 2
 
-#: The outputs recorded at every communication point (the trace of a point).
-TRACE = ("tip_displacement", "voltage", "power")
+#: The outputs recorded at every communication point (the trace of a point);
+#: ``probe_displacement`` is the beam at ``probe.position`` (the tip unless set).
+TRACE = ("tip_displacement", "voltage", "power", "probe_displacement")
 
 #: The FMU's statistics over its trailing ``statistics.window`` (the whole periods of
 #: the tip displacement in it), read at every window's end and at the point's end.

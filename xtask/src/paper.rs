@@ -59,6 +59,9 @@ pub struct PaperArgs {
     /// are checked against its spec.json.
     #[arg(long)]
     pub report_only: bool,
+    /// Run only Fig. 8's free vibration (and write only its part of the report).
+    #[arg(long)]
+    pub free_vibration_only: bool,
 }
 
 impl PaperArgs {
@@ -68,6 +71,9 @@ impl PaperArgs {
         let mut c = format!("cargo xtask paper --preset {}", self.preset);
         if self.quick {
             c.push_str(" --quick");
+        }
+        if self.free_vibration_only {
+            c.push_str(" --free-vibration-only");
         }
         let mut opt = |name: &str, v: Option<String>| {
             if let Some(v) = v {
@@ -110,9 +116,11 @@ pub fn run(args: &PaperArgs) -> Result<(), String> {
     };
     let mut fv_settings = Settling { max_time: fv_time, window: fv_time, ..Settling::DEFAULT }.to_json();
     fv_settings["settle"] = json!(false);
-    let discretisation = sweep::differences_from_paper(&args.preset);
+    // §3.1: the paper measured (and deflected) the centre of the beam
+    let mut fig8_fixed = sweep::differences_from_paper(&args.preset);
+    fig8_fixed.push(("probe.position".into(), json!(base.beam.length / 2.0)));
     let fig8 =
-        Sweep::new("fig8", "free_vibration", discretisation, Vec::new(), vec!["rest".into()], fv_settings)?;
+        Sweep::new("fig8", "free_vibration", fig8_fixed, Vec::new(), vec!["rest".into()], fv_settings)?;
     let fig9 = Sweep::new(
         "fig9",
         &args.preset,
@@ -130,7 +138,7 @@ pub fn run(args: &PaperArgs) -> Result<(), String> {
         settling.to_json(),
     )?;
     let out = args.out.clone().unwrap_or_else(|| target_dir().join("paper"));
-    let sweeps = [fig8, fig9, load];
+    let sweeps = if args.free_vibration_only { vec![fig8] } else { vec![fig8, fig9, load] };
     let outcome = if args.report_only {
         sweep::reuse(&sweeps, &out)?
     } else {
@@ -141,9 +149,10 @@ pub fn run(args: &PaperArgs) -> Result<(), String> {
 
     let trace = read_trace(&out.join(of("fig8").first().map(|p| p.trace.clone()).unwrap_or_default()))?;
     let fig8_title = sweeps[0].title(&format!("free vibration (Fig. 8), {} discretisation", args.preset));
-    plots::fig8(&out.join("fig8.png"), &trace, &fig8_title)?;
-    sweep::plot_sweep(&sweeps[1], &outcome.points, &out, &sweeps[1].title("flow-speed sweep (Fig. 9)"))?;
-    sweep::plot_sweep(&sweeps[2], &outcome.points, &out, &sweeps[2].title("load sweep"))?;
+    plots::fig8(&out.join("fig8.png"), trace.centre(), "centre displacement", &fig8_title)?;
+    for (s, what) in sweeps.iter().zip(["", "flow-speed sweep (Fig. 9)", "load sweep"]).skip(1) {
+        sweep::plot_sweep(s, &outcome.points, &out, &s.title(what))?;
+    }
 
     let report = report(args, &sweeps, &outcome, &trace, &settling, load_speed);
     let path = out.join("report.md");
@@ -151,23 +160,42 @@ pub fn run(args: &PaperArgs) -> Result<(), String> {
     for (s, axis) in sweeps.iter().zip(["-", "flow_speed", "load_resistance"]) {
         println!("{}:\n{}", s.name, sweep::table(&of(&s.name), axis));
     }
-    println!(
-        "wrote {} (figures fig8.png, fig9_fig9.png, load_power_vs_load.png; CSVs, traces/)",
-        path.display()
-    );
+    println!("wrote {} (the figures *.png beside it; CSVs, traces/)", path.display());
     Ok(())
 }
 
-fn read_trace(path: &Path) -> Result<Vec<(f64, f64, f64)>, String> {
+/// The free-vibration trace: time, tip displacement, voltage and, where the trace
+/// has it, the displacement at `probe.position` (the beam's centre for Fig. 8).
+struct FreeTrace {
+    tip: Vec<(f64, f64, f64)>,
+    probe: Option<Vec<(f64, f64, f64)>>,
+}
+
+impl FreeTrace {
+    /// (t, displacement, voltage) at the centre, or at the tip for a trace recorded
+    /// without the probe.
+    fn centre(&self) -> &[(f64, f64, f64)] {
+        self.probe.as_deref().unwrap_or(&self.tip)
+    }
+}
+
+/// Reads a trace CSV (`time`, then `python/flutter_sweep/point.py`'s `TRACE`).
+fn read_trace(path: &Path) -> Result<FreeTrace, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let mut rows = Vec::new();
+    let header: Vec<&str> = text.lines().next().unwrap_or("").split(',').map(str::trim).collect();
+    let probe_col = header.iter().position(|h| *h == "probe_displacement");
+    let (mut tip, mut probe) = (Vec::new(), Vec::new());
     for line in text.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap_or(f64::NAN)).collect();
         if v.len() >= 3 {
-            rows.push((v[0], v[1], v[2]));
+            tip.push((v[0], v[1], v[2]));
+            if let Some(&w) = probe_col.and_then(|c| v.get(c)) {
+                probe.push((v[0], w, v[2]));
+            }
         }
     }
-    Ok(rows)
+    let probe = (probe_col.is_some() && probe.len() == tip.len()).then_some(probe);
+    Ok(FreeTrace { tip, probe })
 }
 
 /// What Fig. 8's trace says: frequency, damping, voltage amplitude and phase.
@@ -285,9 +313,9 @@ fn num(x: f64, digits: usize) -> String {
 
 fn report(
     args: &PaperArgs,
-    sweeps: &[Sweep; 3],
+    sweeps: &[Sweep],
     outcome: &sweep::Outcome,
-    trace: &[(f64, f64, f64)],
+    trace: &FreeTrace,
     settling: &Settling,
     load_speed: f64,
 ) -> String {
@@ -345,16 +373,24 @@ fn report(
     );
 
     // ---- Fig. 8
-    let fv = free_vibration(trace);
+    let (centre, tip) = (free_vibration(trace.centre()), free_vibration(&trace.tip));
+    let at_centre = trace.probe.is_some();
     let _ = writeln!(r, "## Free vibration (Fig. 8)\n\n![Fig. 8](fig8.png)\n");
     let _ = writeln!(
         r,
-        "Preset `free_vibration` with the discretisation of `{}`: released at rest from a static tip deflection of \
-         {} m (the paper applies 0.04 m at the beam's centre; the model's parameter is the tip's), still air, \
-         R = 1 MΩ, {} s.\n",
+        "Preset `free_vibration` with the discretisation of `{}`: released at rest from a static deflection of the \
+         beam's centre of {} m (§3.1: \"an initial deflection of 0.04 m was applied at the center point\"; the tip \
+         starts at {} m), still air, R = 1 MΩ, {} s. The paper measured the centre of the beam: the figure shows \
+         it{}.\n",
         args.preset,
-        num(fv.x0, 3),
-        trace.last().map_or(f64::NAN, |t| t.0)
+        num(centre.x0, 3),
+        num(tip.x0, 3),
+        trace.tip.last().map_or(f64::NAN, |t| t.0),
+        if at_centre {
+            ""
+        } else {
+            " (this trace has no probe_displacement: the figure and the centre column show the tip)"
+        }
     );
     if let Some(p) = of("fig8").first().filter(|p| p.status != "ok") {
         let _ = writeln!(
@@ -364,12 +400,35 @@ fn report(
             p.status, p.t_end, p.message
         );
     }
-    let _ = writeln!(r, "| quantity | value |\n|---|---|");
-    let _ = writeln!(r, "| frequency ({} periods) | {} Hz |", fv.periods, num(fv.frequency, 4));
-    let _ = writeln!(r, "| damping ratio from the mean logarithmic decrement | {} |", num(fv.zeta, 3));
-    let _ = writeln!(r, "| largest absolute voltage | {} V |", num(fv.v_max, 3));
-    let phase = if fv.phase_deg.is_finite() { format!("{:.1}°", fv.phase_deg) } else { "–".into() };
-    let _ = writeln!(r, "| phase of the voltage relative to the tip displacement | {phase} |\n");
+    let phase = |fv: &FreeVibration| {
+        if fv.phase_deg.is_finite() { format!("{:.1}°", fv.phase_deg) } else { "–".into() }
+    };
+    let _ = writeln!(r, "| quantity | centre of the beam | tip |\n|---|---|---|");
+    let _ = writeln!(
+        r,
+        "| frequency (periods) | {} Hz ({}) | {} Hz ({}) |",
+        num(centre.frequency, 4),
+        centre.periods,
+        num(tip.frequency, 4),
+        tip.periods
+    );
+    let _ = writeln!(
+        r,
+        "| damping ratio from the mean logarithmic decrement | {} | {} |",
+        num(centre.zeta, 3),
+        num(tip.zeta, 3)
+    );
+    let _ = writeln!(r, "| largest absolute voltage | {} V | |", num(centre.v_max, 3));
+    let _ = writeln!(
+        r,
+        "| phase of the voltage relative to the displacement | {} | {} |\n",
+        phase(&centre),
+        phase(&tip)
+    );
+
+    if args.free_vibration_only {
+        return r;
+    }
 
     // ---- Fig. 9
     let fig9 = of("fig9");
@@ -570,6 +629,29 @@ mod tests {
             "cargo xtask paper --preset medium --speeds 13,14 --loads 1e6:1e8:5:log --max-time 2.5",
             "xtask::paper: the report's command line lost an option"
         );
+    }
+
+    /// The Fig. 8 trace is read at the centre when it has `probe_displacement`
+    /// (a column after the three older ones) and falls back to the tip without it.
+    #[test]
+    fn the_fig8_trace_is_the_probe_when_recorded() {
+        let dir = std::env::temp_dir().join(format!("xtask-paper-trace-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let with = dir.join("with.csv");
+        std::fs::write(
+            &with,
+            "time,tip_displacement,voltage,power,probe_displacement\n0,0.1,2,3,0.04\n1,0.2,4,5,0.05\n",
+        )
+        .unwrap();
+        let t = read_trace(&with).unwrap();
+        assert_eq!(t.centre(), &[(0.0, 0.04, 2.0), (1.0, 0.05, 4.0)], "xtask::paper: centre column");
+        assert_eq!(t.tip, [(0.0, 0.1, 2.0), (1.0, 0.2, 4.0)]);
+        let without = dir.join("without.csv");
+        std::fs::write(&without, "time,tip_displacement,voltage,power\n0,0.1,2,3\n").unwrap();
+        let t = read_trace(&without).unwrap();
+        assert!(t.probe.is_none());
+        assert_eq!(t.centre(), &[(0.0, 0.1, 2.0)], "xtask::paper: an old trace falls back to the tip");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// Fig. 8's analysis on a synthetic free vibration: tip 0.04 e^{−σt} cos ω_d t,

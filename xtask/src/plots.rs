@@ -696,12 +696,13 @@ pub fn traces(
 
 /// Fig. 8 of the paper: tip displacement and voltage against time (from a trace CSV:
 /// time, tip_displacement, voltage, …).
-pub fn fig8(path: &Path, trace: &[(f64, f64, f64)], title: &str) -> Result<(), String> {
+pub fn fig8(path: &Path, trace: &[(f64, f64, f64)], displacement: &str, title: &str) -> Result<(), String> {
     let time: Vec<f64> = trace.iter().map(|r| r.0).collect();
+    let caption = format!("(a) {displacement}");
     let panels = [
         Trace {
-            caption: "(a) tip displacement",
-            quantity: "tip displacement",
+            caption: &caption,
+            quantity: displacement,
             unit: "m",
             values: trace.iter().map(|r| r.1).collect(),
             color: TRACE_COLORS[0],

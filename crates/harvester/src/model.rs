@@ -1210,6 +1210,17 @@ pub fn validate_config(c: &HarvesterConfig) -> Result<(), ModelError> {
     }) {
         return bad(format!("`{}` is not a finite number", v.name));
     }
+    // without a deflection the position is unused
+    if let Some(x) = c.initial.deflection_position
+        && c.initial.tip_deflection != 0.0
+        && !(x > 0.0 && x <= c.beam.length)
+    {
+        return bad(format!(
+            "`initial.deflection_position` = {x} m is not on the free part of the beam: it must lie in (0, \
+             beam.length = {} m] (measured along the undeformed beam from the root)",
+            c.beam.length
+        ));
+    }
     if c.patch.offset + c.patch.length > c.beam.length * (1.0 + 1e-12) {
         return bad(format!(
             "the patch (patch.offset {} m + patch.length {} m) does not fit on the beam (beam.length {} m)",

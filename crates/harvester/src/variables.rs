@@ -1165,11 +1165,25 @@ pub static VARIABLES: &[Variable] = &[
         "initial.tip_deflection",
         M,
         [-10.0, 10.0],
-        "initial static tip deflection released at rest, paper §3.1",
+        "initial static deflection, released at rest, of the point at initial.deflection_position (the tip unless set), paper §3.1",
         initial.tip_deflection
     )
     .shown_in("mm")
     .nominal(1e-2),
+    Variable {
+        vr: 1101,
+        name: "initial.deflection_position",
+        unit: M,
+        display_unit: Some("mm"),
+        nominal: None,
+        min: Some(0.0),
+        max: Some(10.0),
+        description: "where the initial deflection is applied (a vertical point load there, removed at t = 0), from the root along the undeformed beam, in (0, beam.length]; the paper's Fig. 8 applies it at the centre; the start value of the presets other than free_vibration is the tip (beam.length; left at it, it follows the tip of any beam.length)",
+        access: Access::Real(
+            |p: &Parameters| p.config.initial.deflection_position.unwrap_or(p.config.beam.length),
+            |p: &mut Parameters, v: f64| p.config.initial.deflection_position = Some(v),
+        ),
+    },
 ];
 
 /// An array output of the FMI 3.0 FMUs (FMI 3.0 §2.4.7.2 arrays, a `<Dimension>` of

@@ -658,13 +658,19 @@ impl ExcitationConfig {
 }
 
 /// The initial condition (paper §3.1): the beam at rest, either straight or in the
-/// static deflection that puts the tip at `tip_deflection`.
+/// static deflection, under a vertical point load at `deflection_position`, that
+/// puts that point at `tip_deflection`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialConfig {
-    /// Initial static deflection \[m\] of the tip in +z, released at rest. The paper's
-    /// free-vibration test (Fig. 8): 0.04 m; its flutter runs start straight (0).
+    /// Initial static deflection \[m\] in +z of the point at `deflection_position`
+    /// (the tip unless set), released at rest. The paper's free-vibration test
+    /// (§3.1, Fig. 8): 0.04 m applied at the centre of the beam; its flutter runs
+    /// start straight (0).
     pub tip_deflection: f64,
+    /// Where the initial deflection is applied \[m along the undeformed beam from the
+    /// root\], in (0, `beam.length`]; `None`: the tip.
+    pub deflection_position: Option<f64>,
 }
 
 impl Default for InitialConfig {
@@ -676,7 +682,7 @@ impl Default for InitialConfig {
 impl InitialConfig {
     /// Flutter runs start from the straight beam (paper §3.2).
     pub fn paper_default() -> Self {
-        Self { tip_deflection: 0.0 }
+        Self { tip_deflection: 0.0, deflection_position: None }
     }
 }
 

@@ -742,3 +742,42 @@ fn probe_displacement_defaults_to_the_tip_and_follows_probe_position() {
     }
     assert!(M::new().set_real(vr("probe.position"), -1e-3).is_err(), "below its minimum 0");
 }
+
+/// `initial.deflection_position` moves the point the release deflection is applied
+/// at (paper §3.1: the centre): at t = 0 the probe there reads
+/// `initial.tip_deflection` (the static solver's tolerance, 1e-8·L) and the tip is
+/// further out; `free_vibration` starts from the centre; a point off the free beam
+/// (the clamped root, or beyond the tip) is refused at initialization by name.
+#[test]
+fn the_initial_deflection_is_applied_at_its_position() {
+    let mut m = M::new();
+    m.set_string(vr("preset"), "coarse").unwrap();
+    let length = m.get_real(vr("beam.length")).unwrap();
+    assert_eq!(m.get_real(vr("initial.deflection_position")).unwrap(), length, "the default is the tip");
+    m.set_real(vr("initial.tip_deflection"), 0.01).unwrap();
+    m.set_real(vr("initial.deflection_position"), length / 2.0).unwrap();
+    m.set_real(vr("probe.position"), length / 2.0).unwrap();
+    m.set_real(vr("excitation.force"), 0.0).unwrap();
+    m.enter_initialization().unwrap();
+    m.exit_initialization().unwrap();
+    let o = m.outputs().unwrap();
+    assert!((o.probe_displacement - 0.01).abs() <= 1e-8 * length, "{o:?}");
+    assert!(o.tip_displacement > 0.02, "the tip beyond the deflected centre: {o:?}");
+
+    let mut fv = M::new();
+    fv.set_string(vr("preset"), "free_vibration").unwrap();
+    assert_eq!(fv.get_real(vr("initial.deflection_position")).unwrap(), length / 2.0);
+
+    for x in [0.0, length * 1.01] {
+        let mut off = M::new();
+        off.set_string(vr("preset"), "coarse").unwrap();
+        off.set_real(vr("initial.tip_deflection"), 0.01).unwrap();
+        off.set_real(vr("initial.deflection_position"), x).unwrap();
+        off.enter_initialization().unwrap();
+        let e = off.exit_initialization().unwrap_err();
+        assert!(
+            matches!(e, ModelError::Invalid(ref s) if s.contains("`initial.deflection_position`")),
+            "{e}"
+        );
+    }
+}

@@ -252,8 +252,9 @@ pub fn deflect_point_to(
 }
 
 /// The initial state of the configuration (paper §3.1): at rest, straight, or in
-/// the static shape under a vertical tip load that puts the tip at
-/// `tip_deflection`; the acceleration is consistent with the model's loads at t = 0.
+/// the static shape under a vertical point load at `deflection_position` (default
+/// the tip) that puts that point at `tip_deflection`; the acceleration is
+/// consistent with the model's loads at t = 0.
 pub fn initial_state(
     model: &BeamModel,
     initial: &crate::config::InitialConfig,
@@ -262,7 +263,8 @@ pub fn initial_state(
     let q = if initial.tip_deflection == 0.0 {
         model.reference()
     } else {
-        deflect_point_to(model, model.length(), initial.tip_deflection, s)?.q
+        let x = initial.deflection_position.unwrap_or(model.length());
+        deflect_point_to(model, x, initial.tip_deflection, s)?.q
     };
     super::dynamics::State::at_rest(model, 0.0, q)
         .map_err(|e| StaticError { lambda: 0.0, reason: StaticFailure::Singular(e) })
@@ -287,7 +289,7 @@ mod tests {
     #[test]
     fn initial_state_puts_the_tip_at_the_configured_height() {
         let m = BeamModel::new(&BeamConfig { elements: 6, ..BeamConfig::paper_default() }, &bare()).unwrap();
-        let init = crate::config::InitialConfig { tip_deflection: 0.01 };
+        let init = crate::config::InitialConfig { tip_deflection: 0.01, deflection_position: None };
         let s = initial_state(&m, &init, &StaticSettings::default()).unwrap();
         assert!((m.position(&s.q, L)[1] - 0.01).abs() <= 1e-8 * L, "beam::static_solver: initial tip z");
         assert!(s.v.iter().all(|v| *v == 0.0));
@@ -295,11 +297,28 @@ mod tests {
         assert!(s.a.iter().any(|a| a.abs() > 0.0));
         let straight = initial_state(
             &m,
-            &crate::config::InitialConfig { tip_deflection: 0.0 },
+            &crate::config::InitialConfig { tip_deflection: 0.0, deflection_position: None },
             &StaticSettings::default(),
         )
         .unwrap();
         assert_eq!(straight.q, m.reference());
+    }
+
+    /// Released from the beam's centre (paper §3.1): the centre reaches the
+    /// configured height, and in the linear range the tip follows the
+    /// Euler–Bernoulli cantilever under a point load at a = L/2:
+    /// w(L)/w(a) = (3L − a)/(2a) = 2.5 (Gere & Timoshenko, Mechanics of Materials,
+    /// Table D-1, case 5). Nonlinear correction O((w/L)²) ~ 1e-6 at w = 1e-4 m:
+    /// tolerance 1e-5 relative.
+    #[test]
+    fn initial_state_deflects_the_configured_point() {
+        let m = BeamModel::new(&BeamConfig { elements: 6, ..BeamConfig::paper_default() }, &bare()).unwrap();
+        let init = crate::config::InitialConfig { tip_deflection: 1e-4, deflection_position: Some(L / 2.0) };
+        let s = initial_state(&m, &init, &StaticSettings::default()).unwrap();
+        let (centre, tip) = (m.position(&s.q, L / 2.0)[1], m.position(&s.q, L)[1]);
+        assert!((centre - 1e-4).abs() <= 1e-8 * L, "beam::static_solver: centre z {centre}");
+        let ratio = tip / centre;
+        assert!((ratio / 2.5 - 1.0).abs() <= 1e-5, "beam::static_solver: tip/centre {ratio}, EB 2.5");
     }
 
     /// A Newton that may not iterate fails at the smallest increment; the error
