@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_free_vibration" guid="{95a73391-0d2d-41d0-785e-927963e70fe9}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset free_vibration" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_free_vibration" guid="{2cf6cd91-35fd-0bc1-646b-2fbebcfb3106}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset free_vibration" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester_free_vibration" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -474,7 +474,7 @@
     </ScalarVariable>
     <!-- index 89 -->
     <ScalarVariable name="initial.deflection_position" valueReference="1101" description="where the initial deflection is applied (a vertical point load there, removed at t = 0), from the root along the undeformed beam, in (0, beam.length]; the paper&apos;s Fig. 8 applies it at the centre; the start value of the presets other than free_vibration is the tip (beam.length; left at it, it follows the tip of any beam.length)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" min="0" max="10" start="0.065"/>
+      <Real unit="m" displayUnit="mm" min="0" max="10" start="0.13"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

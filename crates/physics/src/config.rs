@@ -665,8 +665,8 @@ impl ExcitationConfig {
 pub struct InitialConfig {
     /// Initial static deflection \[m\] in +z of the point at `deflection_position`
     /// (the tip unless set), released at rest. The paper's free-vibration test
-    /// (§3.1, Fig. 8): 0.04 m applied at the centre of the beam; its flutter runs
-    /// start straight (0).
+    /// (§3.1, Fig. 8): 0.04 m (the `free_vibration` preset applies it at the tip:
+    /// see there); its flutter runs start straight (0).
     pub tip_deflection: f64,
     /// Where the initial deflection is applied \[m along the undeformed beam from the
     /// root\], in (0, `beam.length`]; `None`: the tip.

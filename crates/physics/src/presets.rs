@@ -17,7 +17,7 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("paper", "the paper's harvester, Tables 2-3, flutter run started by the §3.2 force"),
     (
         "free_vibration",
-        "paper §3.1 / Fig. 8: released from a 0.04 m deflection of the beam's centre in still air (prescribed wake), no starting force",
+        "paper §3.1 / Fig. 8: released from a 0.04 m tip deflection in still air (prescribed wake), no starting force",
     ),
     ("coarse", "the paper's harvester on a coarse mesh and a 2e-4 s step: quick runs and tests"),
     (
@@ -36,9 +36,12 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
     match name {
         "paper" => {}
         "free_vibration" => {
-            // §3.1: "an initial deflection of 0.04 m was applied at the center point".
+            // §3.1 says "an initial deflection of 0.04 m was applied at the center
+            // point". Read as a point load at s = L/2 it puts the tip at 0.097 m and
+            // the second bending mode dominates the first 0.3 s (measured on `fast`,
+            // docs/paper.md); the tip release keeps the first mode the paper's
+            // Fig. 8 shows. `initial.deflection_position` gives the other reading.
             c.initial.tip_deflection = 0.04;
-            c.initial.deflection_position = Some(c.beam.length / 2.0);
             c.excitation.force = 0.0;
             c.fluid.flow_speed = 0.0;
             // In still air a free wake has nothing to carry it away: its rows pile

@@ -746,7 +746,7 @@ fn probe_displacement_defaults_to_the_tip_and_follows_probe_position() {
 /// `initial.deflection_position` moves the point the release deflection is applied
 /// at (paper §3.1: the centre): at t = 0 the probe there reads
 /// `initial.tip_deflection` (the static solver's tolerance, 1e-8·L) and the tip is
-/// further out; `free_vibration` starts from the centre; a point off the free beam
+/// further out; a point off the free beam
 /// (the clamped root, or beyond the tip) is refused at initialization by name.
 #[test]
 fn the_initial_deflection_is_applied_at_its_position() {
@@ -764,9 +764,6 @@ fn the_initial_deflection_is_applied_at_its_position() {
     assert!((o.probe_displacement - 0.01).abs() <= 1e-8 * length, "{o:?}");
     assert!(o.tip_displacement > 0.02, "the tip beyond the deflected centre: {o:?}");
 
-    let mut fv = M::new();
-    fv.set_string(vr("preset"), "free_vibration").unwrap();
-    assert_eq!(fv.get_real(vr("initial.deflection_position")).unwrap(), length / 2.0);
 
     for x in [0.0, length * 1.01] {
         let mut off = M::new();
