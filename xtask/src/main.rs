@@ -16,6 +16,7 @@ mod licenses;
 mod paper;
 mod plots;
 mod progress;
+mod reduce;
 mod robust;
 mod run;
 mod sweep;
@@ -67,6 +68,10 @@ enum Task {
     /// calm-gust, step) at a fixed communication step: how far it gets, RMS voltage,
     /// energy; CSV in target/wind.
     Wind(wind::WindArgs),
+    /// Identifies the reduced-order harvester from the full model of a preset: its
+    /// data file (crates/physics/data/rom_<preset>.json), the validation references
+    /// and docs/rom_<preset>_report.md with figures.
+    Reduce(reduce::ReduceArgs),
 }
 
 /// Shared by `run` and the packager's reference run (which gives every field; `None`
@@ -106,6 +111,7 @@ fn main() -> ExitCode {
         Task::Valgrind(args) => robust::valgrind(&args),
         Task::Soak(args) => robust::soak(&args),
         Task::Wind(args) => wind::run(&args),
+        Task::Reduce(args) => reduce::run(&args),
         Task::Win64 => fmu::build().and_then(|_| win64::check()),
     };
     match result {

@@ -37,6 +37,7 @@ pub mod config;
 pub mod coupled;
 pub mod piezo;
 pub mod presets;
+pub mod rom;
 pub mod signal;
 pub mod wind;
 

@@ -1,0 +1,408 @@
+//! Identification of the reduced model ([`super::RomData`]) from full-model time
+//! histories ([`super::record`]).
+//!
+//! # The envelope
+//! The modal coordinate is the patch's induced voltage x = V_p(e) (paper Eq. 12).
+//! Its slow content (the first bending mode the §3.2 starting force leaves ringing at
+//! ~7 Hz, a mean) is removed by subtracting twice a centred moving average over one
+//! flutter period T (each pass keeps the flutter harmonic and leaves a fraction
+//! 1 − sinc(f₁T) of a component at f₁). On windows of two whole periods of the
+//! result (the one estimator, [`crate::signal::whole_periods`]), advanced by one
+//! period: the frequency f_k, the amplitude A_k = √2 · RMS over the whole periods,
+//! divided by √(sinh(2σT_w)/(2σT_w)) (the RMS of e^{σt} cos ωt over a window T_w
+//! centred on t_k is that factor times its amplitude at t_k), and the growth rate
+//! σ_k = ln(A_{k+1}/A_{k−1})/(t_{k+1} − t_{k−1}).
+//!
+//! # Separating the electrical part
+//! The identification runs load the patch with R₀ ∥ r (conductance G₀, time constant
+//! τ₀ = C^S/G₀). For a harmonic x the circuit's charge is
+//! Q = C^S/(1 + ω²τ₀²) (x − τ₀ ẋ) (Kirchhoff, [`crate::piezo::circuit`]); in the
+//! modal equation m(ẍ − 2σẋ + ω²x) = Q ([`super`]) it lowers ω² by
+//! C^S/(m(1 + ω²τ₀²)) and σ by C^S τ₀/(2m(1 + ω²τ₀²)). The tables hold the
+//! open-circuit σ and ω (those shifts added back), so the reduced model's circuit,
+//! solved by the full model's circuit code, adds the electrical part for any load.
+//! The modal mass m = 2Ē/(ω²A²) is the beam's mean kinetic + strain energy over a
+//! window near the limit cycle per squared amplitude (the air's share of the
+//! oscillation energy is not in it).
+
+use super::record::{SHAPE_STATIONS, Sample};
+use super::{RomData, SpeedNode};
+use crate::signal::{time_mean, whole_periods};
+
+/// One window of the envelope.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvelopePoint {
+    /// Window centre \[s\].
+    pub t: f64,
+    /// Amplitude of x at `t` \[V\].
+    pub amplitude: f64,
+    /// Frequency \[Hz\].
+    pub frequency: f64,
+    /// Growth rate d ln A/dt \[1/s\] (central difference; 0 at the ends).
+    pub growth: f64,
+    /// Mean of the sample's beam energy over the window \[J\].
+    pub energy: f64,
+}
+
+/// x minus its centred moving average over `n` samples (shorter at the ends).
+fn minus_moving_average(x: &[f64], n: usize) -> Vec<f64> {
+    let half = n / 2;
+    let mut prefix = vec![0.0; x.len() + 1];
+    for (i, v) in x.iter().enumerate() {
+        prefix[i + 1] = prefix[i] + v;
+    }
+    (0..x.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(x.len()));
+            x[i] - (prefix[b] - prefix[a]) / (b - a) as f64
+        })
+        .collect()
+}
+
+/// The envelope of the induced voltage over the samples `leg` (one flow speed),
+/// beginning `skip` seconds after the leg's start. `None` when it holds fewer than
+/// three windows (one with a central difference).
+pub fn envelope(leg: &[Sample], skip: f64) -> Option<Vec<EnvelopePoint>> {
+    if leg.len() < 10 {
+        return None;
+    }
+    let dt = (leg[leg.len() - 1].t - leg[0].t) / (leg.len() - 1) as f64;
+    let raw: Vec<(f64, f64)> = leg.iter().map(|s| (s.t, s.induced_voltage)).collect();
+    // the flutter period from the last third of the leg (where it dominates)
+    let tail = (leg[0].t + 2.0 * (leg[leg.len() - 1].t - leg[0].t) / 3.0, leg[leg.len() - 1].t);
+    let f0 = whole_periods(raw.iter().copied(), tail)?.frequency();
+    let n = ((1.0 / f0) / dt).round() as usize | 1;
+    let x = minus_moving_average(
+        &minus_moving_average(&leg.iter().map(|s| s.induced_voltage).collect::<Vec<_>>(), n),
+        n,
+    );
+    let sig: Vec<(f64, f64)> = leg.iter().zip(&x).map(|(s, &v)| (s.t, v)).collect();
+    let energy: Vec<(f64, f64)> = leg.iter().map(|s| (s.t, s.mechanical_energy)).collect();
+    let mut out: Vec<EnvelopePoint> = Vec::new();
+    let (t_end, mut ta) = (leg[leg.len() - 1].t, leg[0].t + skip);
+    let mut period = 1.0 / f0;
+    while ta + 3.3 * period < t_end {
+        let i0 = sig.partition_point(|p| p.0 < ta).saturating_sub(1);
+        let i1 = (sig.partition_point(|p| p.0 < ta + 3.3 * period) + 1).min(sig.len());
+        let slice = &sig[i0..i1];
+        let wp = whole_periods(slice.iter().copied(), (ta, ta + 3.3 * period));
+        let f = wp.map_or(0.0, |w| w.frequency());
+        if let Some(wp) = wp.filter(|w| w.periods >= 2 && (f / f0 - 1.0).abs() < 0.15) {
+            let iv = wp.interval();
+            let mean = time_mean(slice.iter().copied(), |v| v, iv);
+            let ms = time_mean(slice.iter().copied(), |v| v * v, iv);
+            let e = &energy[i0..i1];
+            out.push(EnvelopePoint {
+                t: 0.5 * (iv.0 + iv.1),
+                amplitude: (2.0 * (ms - mean * mean).max(0.0)).sqrt(),
+                frequency: f,
+                growth: 0.0,
+                energy: time_mean(e.iter().copied(), |v| v, iv),
+            });
+            period = 1.0 / f;
+            ta = wp.start + 0.5 * period;
+        } else {
+            ta += period;
+        }
+    }
+    if out.len() < 3 {
+        return None;
+    }
+    for k in 1..out.len() - 1 {
+        let (a, b) = (out[k - 1], out[k + 1]);
+        out[k].growth = (b.amplitude / a.amplitude).ln() / (b.t - a.t);
+    }
+    // the window's RMS bias for a growing signal (module docs)
+    for p in out.iter_mut() {
+        let z = 2.0 * p.growth * 2.0 / p.frequency;
+        if z.abs() > 1e-9 {
+            p.amplitude /= (z.sinh() / z).sqrt();
+        }
+    }
+    // the end points have no central difference
+    out.remove(0);
+    out.pop();
+    Some(out)
+}
+
+/// The legs of constant flow speed of a trace: (U, samples).
+pub fn legs(trace: &[Sample]) -> Vec<(f64, &[Sample])> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for i in 1..=trace.len() {
+        if i == trace.len() || trace[i].flow_speed != trace[start].flow_speed {
+            out.push((trace[start].flow_speed, &trace[start..i]));
+            start = i;
+        }
+    }
+    out
+}
+
+/// An identification run: its samples and whether it starts from rest with the
+/// starting force (then its first envelope point gives the initial amplitude).
+pub struct Run<'a> {
+    /// Name (for messages).
+    pub name: &'a str,
+    /// The samples.
+    pub samples: &'a [Sample],
+}
+
+/// Settings of [`identify`].
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Seconds skipped after a leg's start (and after the starting force) \[s\].
+    pub skip: f64,
+    /// Amplitude nodes of the tables.
+    pub amplitude_nodes: usize,
+    /// Kernel half-width of the local linear fits, as a fraction of the top amplitude.
+    pub bandwidth: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self { skip: 0.04, amplitude_nodes: 33, bandwidth: 0.04 }
+    }
+}
+
+/// Weighted local linear fit y ≈ α + β(a − a₀) at a₀ with Gaussian weights of
+/// half-width `b`, centred at the nearest point inside the data's range
+/// `[lo, hi]`: a straight extrapolation above `hi` (a limit cycle's restoring
+/// slope), the value at `lo` below it (no growth rate is guessed for amplitudes the
+/// runs did not reach).
+fn local_linear(points: &[(f64, f64)], a0: f64, b: f64, (lo, hi): (f64, f64)) -> f64 {
+    let c = a0.clamp(lo, hi);
+    let a0 = a0.max(lo);
+    let (mut s0, mut s1, mut s2, mut t0, mut t1) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(a, y) in points {
+        let d = a - c;
+        let w = (-0.5 * (d / b) * (d / b)).exp();
+        s0 += w;
+        s1 += w * d;
+        s2 += w * d * d;
+        t0 += w * y;
+        t1 += w * d * y;
+    }
+    let det = s0 * s2 - s1 * s1;
+    if det.abs() <= 1e-12 * s0 * s2.max(f64::MIN_POSITIVE) || s0 < 1e-9 {
+        return if s0 > 0.0 { t0 / s0 } else { 0.0 };
+    }
+    let alpha = (s2 * t0 - s1 * t1) / det;
+    let beta = (s0 * t1 - s1 * t0) / det;
+    alpha + beta * (a0 - c)
+}
+
+/// Least-squares gains (a, b) of y ≈ a x + b ẋ/ω̄ over samples.
+fn gains(x: &[f64], xd: &[f64], y: &[f64]) -> [f64; 2] {
+    let (mut sxx, mut sxd, mut sdd, mut sxy, mut sdy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for i in 0..x.len() {
+        sxx += x[i] * x[i];
+        sxd += x[i] * xd[i];
+        sdd += xd[i] * xd[i];
+        sxy += x[i] * y[i];
+        sdy += xd[i] * y[i];
+    }
+    let det = sxx * sdd - sxd * sxd;
+    [(sdd * sxy - sxd * sdy) / det, (sxx * sdy - sxd * sxy) / det]
+}
+
+/// Builds the reduced model's data from the runs at the load `r0` ∥ `leakage` with
+/// the patch capacitance `c_s`. Every constant-speed leg contributes its envelope
+/// to the speed node of its U; the starting amplitude of a node comes from its run
+/// from rest (a leg starting at t = 0).
+pub fn identify(
+    runs: &[Run<'_>],
+    c_s: f64,
+    r0: f64,
+    leakage: f64,
+    excitation_end: f64,
+    settings: Settings,
+) -> Result<(Vec<f64>, Vec<SpeedNode>), String> {
+    let tau0 = c_s / crate::piezo::circuit::parallel_conductance(r0, leakage);
+    // group envelope points by speed
+    struct Acc<'a> {
+        u: f64,
+        points: Vec<EnvelopePoint>,
+        rest: Option<(f64, f64)>,
+        top_leg: Option<(&'a [Sample], f64)>,
+    }
+    let mut accs: Vec<Acc<'_>> = Vec::new();
+    for run in runs {
+        for (u, leg) in legs(run.samples) {
+            let from_rest = leg[0].t < 1e-3;
+            // from rest: the windows inside the starting force too (its static
+            // deflection is slow content, removed with the 7 Hz mode), but none
+            // within 1.5 periods of its release, a second kick
+            let Some(mut env) = envelope(leg, settings.skip) else {
+                return Err(format!("{}: the leg at {u} m/s has too few periods for an envelope", run.name));
+            };
+            if from_rest {
+                env.retain(|p| (p.t - excitation_end).abs() * p.frequency > 1.5);
+            }
+            let acc = match accs.iter_mut().position(|a| a.u == u) {
+                Some(i) => &mut accs[i],
+                None => {
+                    accs.push(Acc { u, points: Vec::new(), rest: None, top_leg: None });
+                    accs.last_mut().expect("just pushed")
+                }
+            };
+            if from_rest {
+                acc.rest = env.first().map(|p| (p.t, p.amplitude));
+            }
+            let top = env.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+            if acc.top_leg.is_none_or(|(_, a)| top > a) {
+                acc.top_leg = Some((leg, top));
+            }
+            acc.points.extend(env);
+        }
+    }
+    accs.sort_by(|a, b| a.u.total_cmp(&b.u));
+    let a_top = accs.iter().flat_map(|a| a.points.iter().map(|p| p.amplitude)).fold(0.0, f64::max) * 1.1;
+    let na = settings.amplitude_nodes;
+    let amplitudes: Vec<f64> = (0..na).map(|i| a_top * i as f64 / (na - 1) as f64).collect();
+    let b = settings.bandwidth * a_top;
+    // per node: the tables at the identification load (σ, ω of the envelope)
+    struct Total {
+        lo: f64,
+        hi: f64,
+        mass: f64,
+        growth: Vec<f64>,
+        omega: Vec<f64>,
+        mean_omega: f64,
+    }
+    let tau = std::f64::consts::TAU;
+    let mut totals: Vec<Total> = accs
+        .iter()
+        .map(|acc| {
+            let (lo, hi) = acc
+                .points
+                .iter()
+                .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| (lo.min(p.amplitude), hi.max(p.amplitude)));
+            // modal mass from the windows in the top fifth of the amplitudes
+            let mut masses: Vec<f64> = acc
+                .points
+                .iter()
+                .filter(|p| p.amplitude > 0.8 * hi)
+                .map(|p| {
+                    let w = tau * p.frequency;
+                    2.0 * p.energy / (w * w * p.amplitude * p.amplitude)
+                })
+                .collect();
+            masses.sort_by(f64::total_cmp);
+            let sig: Vec<(f64, f64)> = acc.points.iter().map(|p| (p.amplitude, p.growth)).collect();
+            let omg: Vec<(f64, f64)> = acc.points.iter().map(|p| (p.amplitude, tau * p.frequency)).collect();
+            Total {
+                lo,
+                hi,
+                mass: masses[masses.len() / 2],
+                growth: amplitudes.iter().map(|&a| local_linear(&sig, a, b, (lo, hi))).collect(),
+                omega: amplitudes.iter().map(|&a| local_linear(&omg, a, b, (lo, hi))).collect(),
+                mean_omega: omg.iter().map(|p| p.1).sum::<f64>() / omg.len() as f64,
+            }
+        })
+        .collect();
+    // a node whose amplitudes span less than three kernel widths (it was on its limit
+    // cycle all along) takes the amplitude dependence of the nearest node that spans
+    // more, scaled to put the limit cycles (σ = 0) at the same place:
+    // σ_n(A) = σ_w(A A_w/A_n), ω_n(A) = ω_w(A A_w/A_n) + ω̄_n − ω_w(A_w)
+    let table = |v: &[f64], a: f64| {
+        let da = amplitudes[1] - amplitudes[0];
+        let k = ((a / da) as usize).min(na - 2);
+        v[k] + (v[k + 1] - v[k]) * (a / da - k as f64)
+    };
+    let wide = |t: &Total| t.hi - t.lo >= 3.0 * b;
+    let limit = |t: &Total| {
+        (1..na).find(|&k| t.growth[k - 1] > 0.0 && t.growth[k] <= 0.0).map_or(t.hi, |k| {
+            let (g0, g1) = (t.growth[k - 1], t.growth[k]);
+            amplitudes[k - 1] + (amplitudes[k] - amplitudes[k - 1]) * g0 / (g0 - g1)
+        })
+    };
+    for i in 0..totals.len() {
+        if wide(&totals[i]) {
+            continue;
+        }
+        let Some(j) = (0..totals.len())
+            .filter(|&j| wide(&totals[j]))
+            .min_by(|&x, &y| (accs[x].u - accs[i].u).abs().total_cmp(&(accs[y].u - accs[i].u).abs()))
+        else {
+            return Err("no identified speed spans a range of amplitudes".into());
+        };
+        let (a_w, a_n) = (limit(&totals[j]), 0.5 * (totals[i].lo + totals[i].hi));
+        let r = a_w / a_n;
+        let shift = totals[i].mean_omega - table(&totals[j].omega, a_w);
+        let growth = amplitudes.iter().map(|&a| table(&totals[j].growth, a * r)).collect();
+        let omega = amplitudes.iter().map(|&a| table(&totals[j].omega, a * r) + shift).collect();
+        totals[i].growth = growth;
+        totals[i].omega = omega;
+    }
+    let mut nodes = Vec::new();
+    for (acc, tot) in accs.iter().zip(&totals) {
+        let (hi, m) = (tot.hi, tot.mass);
+        let mut growth = Vec::with_capacity(na);
+        let mut frequency = Vec::with_capacity(na);
+        for k in 0..na {
+            let (s_tot, w_tot) = (tot.growth[k], tot.omega[k]);
+            let d = 1.0 + w_tot * w_tot * tau0 * tau0;
+            growth.push(s_tot + c_s * tau0 / (2.0 * m * d));
+            // ω² of the modal equation: the damped frequency's square plus σ²
+            frequency.push((w_tot * w_tot + s_tot * s_tot + c_s / (m * d)).sqrt());
+        }
+        // the starting amplitude: back from the first window after the start along
+        // dA/dt = σ(A) A of the identification load's table
+        let start_amplitude = acc.rest.map(|(t1, a1)| {
+            let steps = (t1 / 1e-4).ceil().max(1.0) as usize;
+            let h = t1 / steps as f64;
+            (0..steps).fold(a1, |a, _| a * (-table(&tot.growth, a) * h).exp())
+        });
+        // the shape gains from the last four periods of the leg of largest amplitude
+        let (leg, _) = acc.top_leg.expect("a node has a leg");
+        let w_ref = tau
+            * acc
+                .points
+                .iter()
+                .rev()
+                .find(|p| p.amplitude > 0.8 * hi)
+                .map_or(acc.points[0].frequency, |p| p.frequency);
+        let n = leg.len();
+        let span = ((4.0 * tau / w_ref) / (leg[1].t - leg[0].t)) as usize;
+        let (i0, i1) = (n.saturating_sub(span + 1).max(1), n - 1);
+        let x: Vec<f64> = (i0..i1).map(|i| leg[i].induced_voltage).collect();
+        let xd: Vec<f64> = (i0..i1)
+            .map(|i| {
+                (leg[i + 1].induced_voltage - leg[i - 1].induced_voltage)
+                    / (leg[i + 1].t - leg[i - 1].t)
+                    / w_ref
+            })
+            .collect();
+        let fit =
+            |y: &dyn Fn(&Sample) -> f64| gains(&x, &xd, &(i0..i1).map(|i| y(&leg[i])).collect::<Vec<_>>());
+        nodes.push(SpeedNode {
+            flow_speed: acc.u,
+            modal_mass: m,
+            reference_frequency: w_ref,
+            amplitude_range: [tot.lo, hi],
+            growth,
+            frequency,
+            start_amplitude,
+            tip: fit(&|s| s.tip),
+            shape: (0..SHAPE_STATIONS).map(|k| fit(&|s| s.shape[k])).collect(),
+            lift: fit(&|s| s.lift),
+        });
+    }
+    Ok((amplitudes, nodes))
+}
+
+/// Reads a CSV written by [`Sample::csv_header`]/[`Sample::csv_row`].
+pub fn read_csv(text: &str) -> Result<Vec<Sample>, String> {
+    text.lines().skip(1).filter(|l| !l.trim().is_empty()).map(Sample::parse_row).collect()
+}
+
+/// The data of `nodes` as a [`RomData`] (the provenance fields empty).
+pub fn data((amplitudes, nodes): (Vec<f64>, Vec<SpeedNode>), config: &crate::HarvesterConfig) -> RomData {
+    RomData {
+        provenance: String::new(),
+        config: config.clone(),
+        capacitance: crate::piezo::patch::capacitance(config),
+        amplitudes,
+        nodes,
+    }
+}

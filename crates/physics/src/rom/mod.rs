@@ -1,0 +1,513 @@
+//! The reduced-order harvester: one flutter mode whose frequency and
+//! (mechanical + aerodynamic) growth rate depend on its amplitude and the flow
+//! speed, identified from the full model's transients ([`identify`], from the
+//! histories of [`record`]), coupled to the full model's own patch capacitance and
+//! circuit code ([`crate::piezo::circuit`], [`crate::piezo::rectifier`]).
+//!
+//! # The model
+//! The modal coordinate is the patch's mechanically induced voltage x = V_p(e)
+//! \[V\] (paper Eq. 12): the patch's voltage functional evaluated on the flutter mode,
+//! so the source of the circuit is exactly x. Its generalised force is the patch
+//! charge Q (the electric force F_elec = Q ∂V_p/∂e does the work Q dV_p/dt on the
+//! beam, [`crate::coupled`]), so the mode obeys
+//!
+//! ```text
+//! m (ẍ − 2σ(A, U) ẋ + ω(A, U)² x) = Q,        A = √(x² + (ẋ/ω̄(U))²),
+//! Q = C^S (V + x)                              (paper Eq. 12, V the terminal voltage)
+//! ```
+//!
+//! with σ and ω the open-circuit growth rate and frequency (Q = 0), tabulated on an
+//! (A, U) grid and interpolated bilinearly, m(U) the modal mass and ω̄(U) the
+//! limit-cycle frequency of the identification run at U (linear in U between the
+//! identified speeds). For constant σ, ω the solution is A e^{σt} cos(√(ω² − σ²) t).
+//! The circuit sees the Norton source i_s = −C^S Δx/h of each step and is advanced
+//! by the full model's own code: [`backward_euler_step`] for the load R ∥ r,
+//! [`Rectifier::step`] for the rectifier and storage, the imposed terminal voltage for
+//! the Norton port; its charge then acts back on the mode at the next step (the
+//! electric energy is ~1e-3 of the mode's: the explicit lag is the same weak one as
+//! the Norton port's). The mode is advanced by the classical Runge–Kutta scheme with
+//! Q held over the step.
+//!
+//! The tip displacement, the beam shape at 21 stations (probe positions between them
+//! linearly interpolated) and the lift are a x + b ẋ/ω̄ with gains (a, b) fitted on
+//! the identification run's limit cycle at each speed: a complex (travelling) mode
+//! shape relative to the induced voltage.
+//!
+//! # Range
+//! Outside the identified speeds (the first and last node) the end node's tables
+//! are used; above a node's largest identified amplitude, the tables' straight
+//! extrapolation. Either is reported once per model ([`Reduced::step`]). Parameters
+//! that change the structure, the fluid, the lattice, the starting force or the
+//! initial condition cannot be represented: [`Reduced::new`] refuses them by name.
+
+pub mod identify;
+pub mod record;
+
+use serde::{Deserialize, Serialize};
+
+use crate::HarvesterConfig;
+use crate::piezo::circuit::{Circuit, CircuitOutputs, backward_euler_step, parallel_conductance};
+use crate::piezo::rectifier::{Rectifier, RectifierState};
+
+/// One identified flow speed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SpeedNode {
+    /// U \[m/s\].
+    pub flow_speed: f64,
+    /// Modal mass m \[C/V · s² = J s²/V²\] (energy per squared amplitude rate).
+    pub modal_mass: f64,
+    /// ω̄ \[rad/s\]: the frequency near the largest identified amplitude.
+    pub reference_frequency: f64,
+    /// The identified amplitudes \[V\]: smallest and largest envelope amplitude.
+    pub amplitude_range: [f64; 2],
+    /// Open-circuit growth rate σ at [`RomData::amplitudes`] \[1/s\].
+    pub growth: Vec<f64>,
+    /// Open-circuit ω at [`RomData::amplitudes`] \[rad/s\].
+    pub frequency: Vec<f64>,
+    /// Amplitude at t = 0 of a run from rest with the starting force \[V\], from the
+    /// first windows after the force, taken back to t = 0 at their growth rate.
+    pub start_amplitude: Option<f64>,
+    /// Tip displacement gains (a, b) \[m/V\].
+    pub tip: [f64; 2],
+    /// Displacement gains at the stations L·i/20 \[m/V\].
+    pub shape: Vec<[f64; 2]>,
+    /// Lift gains \[N/V\].
+    pub lift: [f64; 2],
+}
+
+/// The reduced model's data (the file `cargo xtask reduce` writes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RomData {
+    /// The command, git revision and date that made it.
+    pub provenance: String,
+    /// The full model's configuration it was identified with (the flow speed and
+    /// the circuit aside).
+    pub config: HarvesterConfig,
+    /// C^S of the patch \[F\] ([`crate::piezo::patch::capacitance`]).
+    pub capacitance: f64,
+    /// The amplitude nodes \[V\], uniform from 0.
+    pub amplitudes: Vec<f64>,
+    /// The speed nodes, by increasing U.
+    pub nodes: Vec<SpeedNode>,
+}
+
+/// Configuration paths the reduced model represents: everything else must equal the
+/// identified configuration's.
+pub const REPRESENTED: &[&str] = &["circuit", "fluid.flow_speed", "solver"];
+
+/// The configuration leaves of `config` that differ from the identified one, other
+/// than [`REPRESENTED`] (dotted paths).
+pub fn unrepresentable(data: &RomData, config: &HarvesterConfig) -> Vec<String> {
+    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        if REPRESENTED.iter().any(|r| prefix == *r || prefix.starts_with(&format!("{r}."))) {
+            return;
+        }
+        match (a, b) {
+            (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+                for (k, va) in x {
+                    let p = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                    match y.get(k) {
+                        Some(vb) => walk(&p, va, vb, out),
+                        None => out.push(p),
+                    }
+                }
+            }
+            _ if a != b => out.push(prefix.to_string()),
+            _ => {}
+        }
+    }
+    let (Ok(a), Ok(b)) = (serde_json::to_value(&data.config), serde_json::to_value(config)) else {
+        return vec!["(configuration not serialisable)".into()];
+    };
+    let mut out = Vec::new();
+    walk("", &a, &b, &mut out);
+    out
+}
+
+/// The reduced model's dynamic state.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RomState {
+    /// Time \[s\].
+    pub t: f64,
+    /// x = V_p \[V\].
+    pub x: f64,
+    /// ẋ \[V/s\].
+    pub x_dot: f64,
+    /// The circuit: terminal voltage, storage voltage, load switch.
+    pub circuit: RectifierState,
+    /// Mean Norton source current of the last step \[A\].
+    pub source_current: f64,
+    /// ∫ V_st i_dc dt \[J\] (rectifier).
+    pub rectified_energy: f64,
+    /// Whether the speed range was reported.
+    pub speed_reported: bool,
+    /// Whether the amplitude range was reported.
+    pub amplitude_reported: bool,
+}
+
+/// The tables at one flow speed (interpolated between the nodes).
+#[derive(Clone, Debug, PartialEq)]
+struct Row {
+    flow_speed: f64,
+    growth: Vec<f64>,
+    omega_sq: Vec<f64>,
+    mass: f64,
+    reference_frequency: f64,
+    top: f64,
+    tip: [f64; 2],
+    lift: [f64; 2],
+    shape: Vec<[f64; 2]>,
+}
+
+/// The instantaneous outputs of the reduced model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RomSnapshot {
+    /// Time \[s\].
+    pub time: f64,
+    /// Tip displacement \[m\].
+    pub tip_displacement: f64,
+    /// Tip velocity \[m/s\].
+    pub tip_velocity: f64,
+    /// V_p \[V\].
+    pub induced_voltage: f64,
+    /// The circuit's outputs ([`Circuit::outputs`]).
+    pub circuit: CircuitOutputs,
+    /// Mean Norton source current of the last step \[A\].
+    pub source_current: f64,
+    /// Storage voltage \[V\] (rectifier; else 0).
+    pub storage_voltage: f64,
+    /// Stored energy C_st V_st²/2 \[J\] (rectifier; else 0).
+    pub stored_energy: f64,
+    /// ∫ V_st i_dc dt \[J\].
+    pub rectified_energy: f64,
+    /// Lift \[N\].
+    pub lift: f64,
+}
+
+/// The reduced harvester.
+#[derive(Clone, Debug)]
+pub struct Reduced {
+    data: std::sync::Arc<RomData>,
+    c_s: f64,
+    length: f64,
+    state: RomState,
+    row: Row,
+}
+
+fn lerp(a: f64, b: f64, w: f64) -> f64 {
+    a + (b - a) * w
+}
+
+impl Reduced {
+    /// The reduced model of `config` (its `fluid.flow_speed` the speed at t = 0) from
+    /// `data`; refuses parameters it cannot represent, naming them.
+    pub fn new(data: std::sync::Arc<RomData>, config: &HarvesterConfig) -> Result<Self, String> {
+        let bad = unrepresentable(&data, config);
+        if !bad.is_empty() {
+            return Err(format!(
+                "the reduced model was identified for other values of {}; it represents only the circuit, the flow speed and the solver settings",
+                bad.join(", ")
+            ));
+        }
+        if data.nodes.is_empty() || data.amplitudes.len() < 2 {
+            return Err("the reduced model's data holds no tables".into());
+        }
+        let c_s = crate::piezo::patch::capacitance(config);
+        let row = Self::row_of(&data, config.fluid.flow_speed);
+        // starting amplitude: log-linear in U between the nodes that have one
+        let starts: Vec<(f64, f64)> =
+            data.nodes.iter().filter_map(|n| n.start_amplitude.map(|a| (n.flow_speed, a.ln()))).collect();
+        let u = config.fluid.flow_speed;
+        let x0 = if config.excitation.force == 0.0 || starts.is_empty() {
+            0.0
+        } else {
+            let j = starts.partition_point(|s| s.0 <= u);
+            let ln = if j == 0 {
+                starts[0].1
+            } else if j == starts.len() {
+                starts[j - 1].1
+            } else {
+                let (a, b) = (starts[j - 1], starts[j]);
+                lerp(a.1, b.1, (u - a.0) / (b.0 - a.0))
+            };
+            ln.exp()
+        };
+        let v_st = config.circuit.rectifier.storage.initial_voltage;
+        let load_on = Self::rectifier_of(config).load.switch(false, v_st);
+        let state =
+            RomState { x: x0, circuit: RectifierState { v: 0.0, v_st, load_on }, ..Default::default() };
+        Ok(Self { data, c_s, length: config.beam.length, state, row })
+    }
+
+    /// The data.
+    pub fn data(&self) -> &RomData {
+        &self.data
+    }
+
+    /// The state.
+    pub fn state(&self) -> &RomState {
+        &self.state
+    }
+
+    /// Puts back a state.
+    pub fn set_state(&mut self, state: RomState) {
+        self.state = state;
+    }
+
+    /// The tables at U, linear between the nodes, the end nodes' outside.
+    fn row_of(data: &RomData, u: f64) -> Row {
+        let n = &data.nodes;
+        let j = n.partition_point(|s| s.flow_speed <= u);
+        let (a, b, w) = if j == 0 {
+            (&n[0], &n[0], 0.0)
+        } else if j == n.len() {
+            (&n[j - 1], &n[j - 1], 0.0)
+        } else {
+            (&n[j - 1], &n[j], (u - n[j - 1].flow_speed) / (n[j].flow_speed - n[j - 1].flow_speed))
+        };
+        let l2 = |p: [f64; 2], q: [f64; 2]| [lerp(p[0], q[0], w), lerp(p[1], q[1], w)];
+        Row {
+            flow_speed: u,
+            growth: a.growth.iter().zip(&b.growth).map(|(p, q)| lerp(*p, *q, w)).collect(),
+            omega_sq: a.frequency.iter().zip(&b.frequency).map(|(p, q)| lerp(p * p, q * q, w)).collect(),
+            mass: lerp(a.modal_mass, b.modal_mass, w),
+            reference_frequency: lerp(a.reference_frequency, b.reference_frequency, w),
+            top: lerp(a.amplitude_range[1], b.amplitude_range[1], w),
+            tip: l2(a.tip, b.tip),
+            lift: l2(a.lift, b.lift),
+            shape: a.shape.iter().zip(&b.shape).map(|(p, q)| l2(*p, *q)).collect(),
+        }
+    }
+
+    /// σ and ω² at amplitude `amp` (linear between the amplitude nodes; straight
+    /// extrapolation past the last).
+    fn tables(&self, amp: f64) -> (f64, f64) {
+        let a = &self.data.amplitudes;
+        let da = a[1] - a[0];
+        let k = ((amp / da) as usize).min(a.len() - 2);
+        let w = amp / da - k as f64;
+        let r = &self.row;
+        (lerp(r.growth[k], r.growth[k + 1], w), lerp(r.omega_sq[k], r.omega_sq[k + 1], w))
+    }
+
+    /// ẍ at (x, ẋ) with the charge `q` held.
+    fn accel(&self, x: f64, v: f64, q: f64) -> f64 {
+        let amp = (x * x + (v / self.row.reference_frequency).powi(2)).sqrt();
+        let (s, w2) = self.tables(amp);
+        2.0 * s * v - w2 * x + q / self.row.mass
+    }
+
+    /// One step of `h` at the flow speed `u` with the circuit `circuit` (for the
+    /// rectifier its `load_on` is the state's). Returns a message the first time the
+    /// model leaves the range it was identified over.
+    pub fn step(&mut self, u: f64, circuit: &Circuit, h: f64) -> Result<Option<String>, String> {
+        if u != self.row.flow_speed {
+            self.row = Self::row_of(&self.data, u);
+        }
+        let s = self.state;
+        let v_terminal = match circuit {
+            Circuit::Norton { terminal_voltage } => *terminal_voltage,
+            _ => s.circuit.v,
+        };
+        let q = self.c_s * (v_terminal + s.x);
+        // classical Runge–Kutta on (x, ẋ)
+        let (x, v) = (s.x, s.x_dot);
+        let k1 = (v, self.accel(x, v, q));
+        let k2 = (v + 0.5 * h * k1.1, self.accel(x + 0.5 * h * k1.0, v + 0.5 * h * k1.1, q));
+        let k3 = (v + 0.5 * h * k2.1, self.accel(x + 0.5 * h * k2.0, v + 0.5 * h * k2.1, q));
+        let k4 = (v + h * k3.1, self.accel(x + h * k3.0, v + h * k3.1, q));
+        let x1 = x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        let v1 = v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        let i_s = -self.c_s * (x1 - x) / h;
+        let mut next = RomState { t: s.t + h, x: x1, x_dot: v1, source_current: i_s, ..s };
+        match circuit {
+            Circuit::Resistive { load, leakage } => {
+                next.circuit.v =
+                    backward_euler_step(s.circuit.v, i_s, h, self.c_s, parallel_conductance(*load, *leakage));
+            }
+            Circuit::Norton { terminal_voltage } => next.circuit.v = *terminal_voltage,
+            Circuit::Rectifier { bridge, .. } => {
+                let (c, e, _) = bridge.step(&s.circuit, i_s, h).map_err(|e| format!("rectifier: {e}"))?;
+                next.circuit = c;
+                next.rectified_energy += e.rectified;
+            }
+        }
+        if !(x1.is_finite() && v1.is_finite() && next.circuit.v.is_finite()) {
+            return Err(format!("the reduced model's state is not finite at t = {} s", next.t));
+        }
+        let mut note = None;
+        let (lo, hi) = (self.data.nodes[0].flow_speed, self.data.nodes[self.data.nodes.len() - 1].flow_speed);
+        if !next.speed_reported && (u < lo || u > hi) {
+            next.speed_reported = true;
+            note = Some(format!(
+                "flow speed {u} m/s at t = {:.4} s is outside the range the reduced model was identified over, {lo}–{hi} m/s: it continues with the tables of the nearest identified speed",
+                s.t
+            ));
+        }
+        let amp = (x1 * x1 + (v1 / self.row.reference_frequency).powi(2)).sqrt();
+        if !next.amplitude_reported && amp > 1.05 * self.row.top {
+            next.amplitude_reported = true;
+            let tip = amp * self.row.tip[0].hypot(self.row.tip[1]);
+            let tip_top = self.row.top * self.row.tip[0].hypot(self.row.tip[1]);
+            note = Some(format!(
+                "amplitude {amp:.4} V (tip {:.2} mm) at {u} m/s, t = {:.4} s, is above the largest the reduced model was identified over at this speed, {:.4} V (tip {:.2} mm): it continues with its tables extrapolated",
+                1e3 * tip,
+                s.t,
+                self.row.top,
+                1e3 * tip_top
+            ));
+        }
+        self.state = next;
+        Ok(note)
+    }
+
+    /// The gains at station `s` \[m along the beam\] (linear between the stations).
+    fn station_gains(&self, s: f64) -> [f64; 2] {
+        let n = self.row.shape.len() - 1;
+        let z = (s / self.length * n as f64).clamp(0.0, n as f64);
+        let k = (z as usize).min(n - 1);
+        let w = z - k as f64;
+        let (a, b) = (self.row.shape[k], self.row.shape[k + 1]);
+        [lerp(a[0], b[0], w), lerp(a[1], b[1], w)]
+    }
+
+    /// The transverse displacement at station `s` \[m\] (the tip's gains at the tip).
+    pub fn displacement_at(&self, s: f64) -> f64 {
+        let g = if s >= self.length { self.row.tip } else { self.station_gains(s) };
+        g[0] * self.state.x + g[1] * self.state.x_dot / self.row.reference_frequency
+    }
+
+    /// The outputs with the circuit `circuit`.
+    pub fn snapshot(&self, circuit: &Circuit) -> RomSnapshot {
+        let s = &self.state;
+        let w = self.row.reference_frequency;
+        let v_terminal = match circuit {
+            Circuit::Norton { terminal_voltage } => *terminal_voltage,
+            _ => s.circuit.v,
+        };
+        let q = self.c_s * (v_terminal + s.x);
+        let circuit_eval = match circuit {
+            Circuit::Rectifier { bridge, .. } => {
+                Circuit::Rectifier { bridge: *bridge, load_on: s.circuit.load_on }
+            }
+            c => *c,
+        };
+        let c_st = match circuit {
+            Circuit::Rectifier { bridge, .. } => bridge.storage_capacitance,
+            _ => 0.0,
+        };
+        let v_st = s.circuit.v_st;
+        let acc = self.accel(s.x, s.x_dot, q);
+        let g = |g: [f64; 2]| (g[0] * s.x + g[1] * s.x_dot / w, g[0] * s.x_dot + g[1] * acc / w);
+        let (tip, tip_v) = g(self.row.tip);
+        RomSnapshot {
+            time: s.t,
+            tip_displacement: tip,
+            tip_velocity: tip_v,
+            induced_voltage: s.x,
+            circuit: circuit_eval.outputs(q, s.x, self.c_s, s.source_current, v_st),
+            source_current: s.source_current,
+            storage_voltage: if c_st > 0.0 { v_st } else { 0.0 },
+            stored_energy: 0.5 * c_st * v_st * v_st,
+            rectified_energy: s.rectified_energy,
+            lift: g(self.row.lift).0,
+        }
+    }
+
+    /// The rectifier the configuration selects (its C^S the patch's), as the full
+    /// model builds it.
+    pub fn rectifier_of(config: &HarvesterConfig) -> Rectifier {
+        config
+            .circuit
+            .rectifier
+            .rectifier(crate::piezo::patch::capacitance(config), config.circuit.internal_resistance)
+    }
+}
+
+/// Runs the reduced model of `config` (its circuit: the load R ∥ r, or the
+/// rectifier) from t = 0 under `schedule` with steps of `h`, calling `each` after
+/// every step; returns the range messages.
+pub fn simulate(
+    data: std::sync::Arc<RomData>,
+    config: &HarvesterConfig,
+    schedule: &record::Schedule,
+    h: f64,
+    mut each: impl FnMut(&RomSnapshot),
+) -> Result<Vec<String>, String> {
+    let mut cfg = config.clone();
+    cfg.fluid.flow_speed = schedule.at(0.0);
+    let mut rom = Reduced::new(data, &cfg)?;
+    let circuit = if cfg.circuit.kind == crate::config::CircuitKind::Rectifier {
+        let bridge = Reduced::rectifier_of(&cfg);
+        Circuit::Rectifier { bridge, load_on: rom.state.circuit.load_on }
+    } else {
+        Circuit::Resistive { load: cfg.circuit.load_resistance, leakage: cfg.circuit.internal_resistance }
+    };
+    let steps = (schedule.end() / h).round() as usize;
+    let mut notes = Vec::new();
+    for k in 0..steps {
+        let u = schedule.at((k as f64 + 0.5) * h);
+        if let Some(n) = rom.step(u, &circuit, h)? {
+            notes.push(n);
+        }
+        each(&rom.snapshot(&circuit));
+    }
+    Ok(notes)
+}
+
+/// What a validation compares over the trailing `window` of a run at constant
+/// speed: frequency, RMS tip displacement, RMS voltage, mean power, and the time
+/// from t = 0 until a one-period RMS of the tip displacement first reaches 90 % of
+/// the final window's.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LimitCycle {
+    /// Frequency over the window's whole periods \[Hz\].
+    pub frequency: f64,
+    /// RMS tip displacement \[m\].
+    pub rms_tip: f64,
+    /// RMS terminal voltage \[V\].
+    pub rms_voltage: f64,
+    /// Mean power into the load \[W\].
+    pub mean_power: f64,
+    /// Rise time to 90 % \[s\].
+    pub rise_time: f64,
+}
+
+/// [`LimitCycle`] of the samples (t, tip, voltage, power), all through
+/// [`crate::signal`].
+pub fn limit_cycle(
+    t: &[f64],
+    tip: &[f64],
+    voltage: &[f64],
+    power: &[f64],
+    window: f64,
+) -> Option<LimitCycle> {
+    use crate::signal::{time_mean, whole_periods};
+    let end = *t.last()?;
+    let s = |y: &[f64]| t.iter().copied().zip(y.iter().copied()).collect::<Vec<_>>();
+    let (st, sv, sp) = (s(tip), s(voltage), s(power));
+    let wp = whole_periods(st.iter().copied(), (end - window, end))?;
+    let iv = wp.interval();
+    let rms_tip = time_mean(st.iter().copied(), |v| v * v, iv).sqrt();
+    let period = 1.0 / wp.frequency();
+    // one-period RMS on a grid of quarter periods
+    let mut rise = f64::NAN;
+    let mut ta = t[0];
+    while ta + period <= end {
+        let i0 = st.partition_point(|p| p.0 < ta).saturating_sub(1);
+        let i1 = (st.partition_point(|p| p.0 < ta + period) + 1).min(st.len());
+        let r = time_mean(st[i0..i1].iter().copied(), |v| v * v, (ta, ta + period)).sqrt();
+        if r >= 0.9 * rms_tip {
+            rise = ta + period;
+            break;
+        }
+        ta += 0.25 * period;
+    }
+    Some(LimitCycle {
+        frequency: wp.frequency(),
+        rms_tip,
+        rms_voltage: time_mean(sv.iter().copied(), |v| v * v, iv).sqrt(),
+        mean_power: time_mean(sp.iter().copied(), |v| v, iv),
+        rise_time: rise,
+    })
+}
