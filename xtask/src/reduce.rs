@@ -71,6 +71,8 @@ pub struct Case {
     pub schedule: &'static str,
     pub load: Option<f64>,
     pub role: Role,
+    /// The starting force as a fraction of the preset's (1: the preset's).
+    pub force: f64,
 }
 
 /// The identification load (the preset's, paper Table 2) is 1 MΩ; the validation
@@ -81,15 +83,20 @@ pub const CASES: &[Case] = &[
         schedule: "0:20,0.9:20,0.9:18,1.2:18,1.2:16,1.5:16,1.5:14,1.9:14,1.9:12,2.3:12",
         load: Some(1e6),
         role: Role::Identify,
+        force: 1.0,
     },
-    Case { name: "rest14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify },
-    Case { name: "rest16", schedule: "0:16,1.0:16", load: Some(1e6), role: Role::Identify },
-    Case { name: "rest18", schedule: "0:18,0.8:18", load: Some(1e6), role: Role::Identify },
-    Case { name: "val15", schedule: "0:15,1.5:15", load: Some(1e6), role: Role::Validate },
-    Case { name: "val17r5", schedule: "0:17,1.0:17", load: Some(1e5), role: Role::Validate },
-    Case { name: "val19r9", schedule: "0:19,0.9:19", load: Some(1e9), role: Role::Validate },
-    Case { name: "valramp", schedule: "0:12,2.5:20,5:12", load: Some(1e6), role: Role::Long },
-    Case { name: "valrect", schedule: "0:17,5:17", load: None, role: Role::Long },
+    Case { name: "rest14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "rest14_5", schedule: "0:14.5,1.3:14.5", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "rest15_5", schedule: "0:15.5,1.1:15.5", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "rest16", schedule: "0:16,1.0:16", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "rest18", schedule: "0:18,0.8:18", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "weak18", schedule: "0:18,0.7:18", load: Some(1e6), role: Role::Identify, force: 0.01 },
+    Case { name: "weak20", schedule: "0:20,0.6:20", load: Some(1e6), role: Role::Identify, force: 0.01 },
+    Case { name: "val15", schedule: "0:15,1.5:15", load: Some(1e6), role: Role::Validate, force: 1.0 },
+    Case { name: "val17r5", schedule: "0:17,1.0:17", load: Some(1e5), role: Role::Validate, force: 1.0 },
+    Case { name: "val19r9", schedule: "0:19,0.9:19", load: Some(1e9), role: Role::Validate, force: 1.0 },
+    Case { name: "valramp", schedule: "0:12,2.5:20,5:12", load: Some(1e6), role: Role::Long, force: 1.0 },
+    Case { name: "valrect", schedule: "0:17,5:17", load: None, role: Role::Long, force: 1.0 },
 ];
 
 fn config_of(preset: &str, case: &Case) -> Result<flutter_physics::HarvesterConfig, String> {
@@ -99,6 +106,7 @@ fn config_of(preset: &str, case: &Case) -> Result<flutter_physics::HarvesterConf
         Some(r) => cfg.circuit.load_resistance = r,
         None => cfg.circuit.kind = CircuitKind::Rectifier,
     }
+    cfg.excitation.force *= case.force;
     Ok(cfg)
 }
 
@@ -324,14 +332,17 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
         run_full(args, &wanted)?;
     }
     // identification
-    let ident: Vec<(&str, Vec<Sample>)> = CASES
-        .iter()
-        .filter(|c| c.role == Role::Identify)
-        .map(|c| {
-            trace(preset, c.name).map(|t| (c.name, t)).ok_or_else(|| format!("trace `{}` missing", c.name))
-        })
-        .collect::<Result<_, _>>()?;
-    let runs: Vec<Run<'_>> = ident.iter().map(|(n, s)| Run { name: n, samples: s }).collect();
+    let mut missing = Vec::new();
+    let mut ident: Vec<(&Case, Vec<Sample>)> = Vec::new();
+    for c in CASES.iter().filter(|c| c.role == Role::Identify) {
+        match trace(preset, c.name) {
+            Some(t) => ident.push((c, t)),
+            None if args.no_full => missing.push(c.name),
+            None => return Err(format!("trace `{}` missing", c.name)),
+        }
+    }
+    let runs: Vec<Run<'_>> =
+        ident.iter().map(|(c, s)| Run { name: c.name, samples: s, standard_start: c.force == 1.0 }).collect();
     let cfg = flutter_physics::presets::preset(preset).ok_or("unknown preset")?;
     let c_s = flutter_physics::piezo::patch::capacitance(&cfg);
     let r0 = CASES[0].load.expect("identification at a load");
@@ -359,10 +370,15 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
     let cmdline = format!("cargo xtask reduce --preset {preset}");
     d.provenance = format!(
         "{cmdline} (git {rev}, {date}); identified from the full model's runs {}",
-        CASES
+        ident
             .iter()
-            .filter(|c| c.role == Role::Identify)
-            .map(|c| format!("{} [{} at {} Ohm]", c.name, c.schedule, c.load.unwrap_or(0.0)))
+            .map(|(c, _)| format!(
+                "{} [{} at {} Ohm, starting force x {}]",
+                c.name,
+                c.schedule,
+                c.load.unwrap_or(0.0),
+                c.force
+            ))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -520,9 +536,13 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
     let mut md = format!(
         "# The reduced-order harvester identified from `{preset}`\n\nGenerated by `{cmdline}` (git {rev}, {date}). Data: `crates/physics/data/rom_{preset}.json`; references: `crates/physics/tests/validation/data/rom_{preset}_reference.csv`; the model: `flutter_physics::rom`.\n\n"
     );
-    md.push_str("## Identification\n\nFull-model runs at R = 1 MΩ (every internal step recorded):\n\n| run | flow speed schedule t:U |\n|---|---|\n");
-    for c in CASES.iter().filter(|c| c.role == Role::Identify) {
-        writeln!(md, "| {} | {} |", c.name, c.schedule).expect("string");
+    md.push_str("## Identification\n\nFull-model runs at R = 1 MΩ (every internal step recorded):\n\n| run | flow speed schedule t:U | starting force |\n|---|---|---|\n");
+    for (c, _) in &ident {
+        writeln!(md, "| {} | {} | {} × the preset's |", c.name, c.schedule, c.force).expect("string");
+    }
+    if !missing.is_empty() {
+        writeln!(md, "\nNot used (no full-model trace, `--no-full`): {}.", missing.join(", "))
+            .expect("string");
     }
     md.push_str("\n| U [m/s] | m [J s²/V²] | ω̄/2π [Hz] | amplitudes identified [V] | tip/V_p at ω̄ [mm/V] | start amplitude [V] | σ(0) [1/s] | σ at the top [1/s] |\n|---|---|---|---|---|---|---|---|\n");
     for n in &d.nodes {

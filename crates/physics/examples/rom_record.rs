@@ -1,5 +1,5 @@
 //! Records a full-model time history for the reduced model (`flutter_physics::rom`):
-//! `rom_record <preset> <schedule t:U,…> <load R | rectifier> <out.csv>`, one CSV row
+//! `rom_record <preset> <schedule t:U,…> <load R | rectifier> <out.csv> [force scale]`, one CSV row
 //! per internal step.
 use std::io::Write;
 
@@ -14,6 +14,9 @@ fn main() {
         cfg.circuit.kind = CircuitKind::Rectifier;
     } else {
         cfg.circuit.load_resistance = a[3].parse().expect("load");
+    }
+    if let Some(k) = a.get(5) {
+        cfg.excitation.force *= k.parse::<f64>().expect("kick scale");
     }
     let mut out = std::io::BufWriter::new(std::fs::File::create(&a[4]).expect("out"));
     writeln!(out, "{}", Sample::csv_header()).unwrap();

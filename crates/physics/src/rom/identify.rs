@@ -6,11 +6,13 @@
 //! Its slow content (the first bending mode the §3.2 starting force leaves ringing at
 //! ~7 Hz, a mean) is removed by subtracting twice a centred moving average over one
 //! flutter period T (each pass keeps the flutter harmonic and leaves a fraction
-//! 1 − sinc(f₁T) of a component at f₁). On windows of two whole periods of the
-//! result (the one estimator, [`crate::signal::whole_periods`]), advanced by one
-//! period: the frequency f_k, the amplitude A_k = √2 · RMS over the whole periods,
-//! divided by √(sinh(2σT_w)/(2σT_w)) (the RMS of e^{σt} cos ωt over a window T_w
-//! centred on t_k is that factor times its amplitude at t_k), and the growth rate
+//! 1 − sinc(f₁T) of a component at f₁). On windows of 2.3 T of the result, advanced
+//! by one period, the whole periods (the one estimator,
+//! [`crate::signal::whole_periods`]; one or two: a window any longer would lose the
+//! first periods of a fast growth below the hysteresis band) give the frequency
+//! f_k, the amplitude A_k = √2 · RMS over the whole periods, divided by
+//! √(sinh(σT_w)/(σT_w)) (the RMS of e^{σt} cos ωt over whole periods T_w centred
+//! on t_k is that factor times its amplitude at t_k), and the growth rate
 //! σ_k = ln(A_{k+1}/A_{k−1})/(t_{k+1} − t_{k−1}).
 //!
 //! # Separating the electrical part
@@ -42,6 +44,8 @@ pub struct EnvelopePoint {
     pub growth: f64,
     /// Mean of the sample's beam energy over the window \[J\].
     pub energy: f64,
+    /// The window's whole periods' duration \[s\].
+    pub window: f64,
 }
 
 /// x minus its centred moving average over `n` samples (shorter at the ends).
@@ -81,13 +85,14 @@ pub fn envelope(leg: &[Sample], skip: f64) -> Option<Vec<EnvelopePoint>> {
     let mut out: Vec<EnvelopePoint> = Vec::new();
     let (t_end, mut ta) = (leg[leg.len() - 1].t, leg[0].t + skip);
     let mut period = 1.0 / f0;
-    while ta + 3.3 * period < t_end {
+    // the moving averages are one-sided in the leg's last half period
+    while ta + 2.8 * period < t_end {
         let i0 = sig.partition_point(|p| p.0 < ta).saturating_sub(1);
-        let i1 = (sig.partition_point(|p| p.0 < ta + 3.3 * period) + 1).min(sig.len());
+        let i1 = (sig.partition_point(|p| p.0 < ta + 2.3 * period) + 1).min(sig.len());
         let slice = &sig[i0..i1];
-        let wp = whole_periods(slice.iter().copied(), (ta, ta + 3.3 * period));
+        let wp = whole_periods(slice.iter().copied(), (ta, ta + 2.3 * period));
         let f = wp.map_or(0.0, |w| w.frequency());
-        if let Some(wp) = wp.filter(|w| w.periods >= 2 && (f / f0 - 1.0).abs() < 0.15) {
+        if let Some(wp) = wp.filter(|_| (f / f0 - 1.0).abs() < 0.15) {
             let iv = wp.interval();
             let mean = time_mean(slice.iter().copied(), |v| v, iv);
             let ms = time_mean(slice.iter().copied(), |v| v * v, iv);
@@ -98,6 +103,7 @@ pub fn envelope(leg: &[Sample], skip: f64) -> Option<Vec<EnvelopePoint>> {
                 frequency: f,
                 growth: 0.0,
                 energy: time_mean(e.iter().copied(), |v| v, iv),
+                window: iv.1 - iv.0,
             });
             period = 1.0 / f;
             ta = wp.start + 0.5 * period;
@@ -114,7 +120,7 @@ pub fn envelope(leg: &[Sample], skip: f64) -> Option<Vec<EnvelopePoint>> {
     }
     // the window's RMS bias for a growing signal (module docs)
     for p in out.iter_mut() {
-        let z = 2.0 * p.growth * 2.0 / p.frequency;
+        let z = p.growth * p.window;
         if z.abs() > 1e-9 {
             p.amplitude /= (z.sinh() / z).sqrt();
         }
@@ -138,13 +144,16 @@ pub fn legs(trace: &[Sample]) -> Vec<(f64, &[Sample])> {
     out
 }
 
-/// An identification run: its samples and whether it starts from rest with the
-/// starting force (then its first envelope point gives the initial amplitude).
+/// An identification run.
 pub struct Run<'a> {
     /// Name (for messages).
     pub name: &'a str,
     /// The samples.
     pub samples: &'a [Sample],
+    /// Whether it starts with the configuration's starting force (then its leg
+    /// from rest gives the starting amplitude); a run with a weaker force shows the
+    /// growth from small amplitudes after the force.
+    pub standard_start: bool,
 }
 
 /// Settings of [`identify`].
@@ -168,7 +177,8 @@ impl Default for Settings {
 /// half-width `b`, centred at the nearest point inside the data's range
 /// `[lo, hi]`: a straight extrapolation above `hi` (a limit cycle's restoring
 /// slope), the value at `lo` below it (no growth rate is guessed for amplitudes the
-/// runs did not reach).
+/// runs did not reach). The slope has a ridge penalty (b/3)² Σw β² (a prior spread
+/// of b/3), so that points bunched much closer than that give their mean.
 fn local_linear(points: &[(f64, f64)], a0: f64, b: f64, (lo, hi): (f64, f64)) -> f64 {
     let c = a0.clamp(lo, hi);
     let a0 = a0.max(lo);
@@ -182,10 +192,13 @@ fn local_linear(points: &[(f64, f64)], a0: f64, b: f64, (lo, hi): (f64, f64)) ->
         t0 += w * y;
         t1 += w * d * y;
     }
-    let det = s0 * s2 - s1 * s1;
-    if det.abs() <= 1e-12 * s0 * s2.max(f64::MIN_POSITIVE) || s0 < 1e-9 {
-        return if s0 > 0.0 { t0 / s0 } else { 0.0 };
+    if s0 < 1e-9 {
+        return 0.0;
     }
+    // ridge on the slope (λ = (b/3)² per unit weight): points bunched within much
+    // less than b/3 (a run that stayed on its limit cycle) give a mean, not a slope
+    let s2 = s2 + b * b / 9.0 * s0;
+    let det = s0 * s2 - s1 * s1;
     let alpha = (s2 * t0 - s1 * t1) / det;
     let beta = (s0 * t1 - s1 * t0) / det;
     alpha + beta * (a0 - c)
@@ -245,8 +258,9 @@ pub fn identify(
                     accs.last_mut().expect("just pushed")
                 }
             };
-            if from_rest {
-                acc.rest = env.first().map(|p| (p.t, p.amplitude));
+            if from_rest && run.standard_start {
+                // the first window after the force's release
+                acc.rest = env.iter().find(|p| p.t > excitation_end).map(|p| (p.t, p.amplitude));
             }
             let top = env.iter().map(|p| p.amplitude).fold(0.0, f64::max);
             if acc.top_leg.is_none_or(|(_, a)| top > a) {
@@ -300,8 +314,8 @@ pub fn identify(
             }
         })
         .collect();
-    // a node whose amplitudes span less than three kernel widths (it was on its limit
-    // cycle all along) takes the amplitude dependence of the nearest node that spans
+    // a node whose amplitudes span less than three kernel widths and that was on its
+    // limit cycle most of the time takes the amplitude dependence of the nearest node that spans
     // more, scaled to put the limit cycles (σ = 0) at the same place:
     // σ_n(A) = σ_w(A A_w/A_n), ω_n(A) = ω_w(A A_w/A_n) + ω̄_n − ω_w(A_w)
     let table = |v: &[f64], a: f64| {
@@ -310,6 +324,12 @@ pub fn identify(
         v[k] + (v[k + 1] - v[k]) * (a / da - k as f64)
     };
     let wide = |t: &Total| t.hi - t.lo >= 3.0 * b;
+    // on its limit cycle: the median |σ| of its windows below 1/s
+    let on_limit_cycle = |acc: &Acc<'_>| {
+        let mut g: Vec<f64> = acc.points.iter().map(|p| p.growth.abs()).collect();
+        g.sort_by(f64::total_cmp);
+        g.get(g.len() / 2).is_some_and(|m| *m < 1.0)
+    };
     let limit = |t: &Total| {
         (1..na).find(|&k| t.growth[k - 1] > 0.0 && t.growth[k] <= 0.0).map_or(t.hi, |k| {
             let (g0, g1) = (t.growth[k - 1], t.growth[k]);
@@ -317,7 +337,7 @@ pub fn identify(
         })
     };
     for i in 0..totals.len() {
-        if wide(&totals[i]) {
+        if wide(&totals[i]) || !on_limit_cycle(&accs[i]) {
             continue;
         }
         let Some(j) = (0..totals.len())

@@ -20,8 +20,9 @@
 //! (A, U) grid and interpolated bilinearly, m(U) the modal mass and ω̄(U) the
 //! limit-cycle frequency of the identification run at U (linear in U between the
 //! identified speeds). For constant σ, ω the solution is A e^{σt} cos(√(ω² − σ²) t).
-//! The circuit sees the Norton source i_s = −C^S Δx/h of each step and is advanced
-//! by the full model's own code: [`backward_euler_step`] for the load R ∥ r,
+//! The circuit sees the Norton source i_s = −C^S Δx/h of each step (held over the
+//! step: its charge is exact) and is advanced, in sub-steps of at most
+//! [`CIRCUIT_STEP`], by the full model's own code: [`backward_euler_step`] for the load R ∥ r,
 //! [`Rectifier::step`] for the rectifier and storage, the imposed terminal voltage for
 //! the Norton port; its charge then acts back on the mode at the next step (the
 //! electric energy is ~1e-3 of the mode's: the explicit lag is the same weak one as
@@ -123,6 +124,11 @@ pub fn unrepresentable(data: &RomData, config: &HarvesterConfig) -> Vec<String> 
     walk("", &a, &b, &mut out);
     out
 }
+
+/// Longest step of the circuit \[s\]: a mode step longer than this advances the
+/// circuit in equal sub-steps (backward Euler's error in the voltage at a 1 ms step
+/// and R C^S ~ 1 ms is several percent).
+pub const CIRCUIT_STEP: f64 = 1e-4;
 
 /// The reduced model's dynamic state.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -320,16 +326,25 @@ impl Reduced {
         let v1 = v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
         let i_s = -self.c_s * (x1 - x) / h;
         let mut next = RomState { t: s.t + h, x: x1, x_dot: v1, source_current: i_s, ..s };
+        // the circuit in sub-steps of at most CIRCUIT_STEP with the step's source
+        // current held (its charge over the step is exact)
+        let n = ((h / CIRCUIT_STEP).ceil() as usize).max(1);
+        let hs = h / n as f64;
         match circuit {
             Circuit::Resistive { load, leakage } => {
-                next.circuit.v =
-                    backward_euler_step(s.circuit.v, i_s, h, self.c_s, parallel_conductance(*load, *leakage));
+                let g = parallel_conductance(*load, *leakage);
+                for _ in 0..n {
+                    next.circuit.v = backward_euler_step(next.circuit.v, i_s, hs, self.c_s, g);
+                }
             }
             Circuit::Norton { terminal_voltage } => next.circuit.v = *terminal_voltage,
             Circuit::Rectifier { bridge, .. } => {
-                let (c, e, _) = bridge.step(&s.circuit, i_s, h).map_err(|e| format!("rectifier: {e}"))?;
-                next.circuit = c;
-                next.rectified_energy += e.rectified;
+                for _ in 0..n {
+                    let (c, e, _) =
+                        bridge.step(&next.circuit, i_s, hs).map_err(|e| format!("rectifier: {e}"))?;
+                    next.circuit = c;
+                    next.rectified_energy += e.rectified;
+                }
             }
         }
         if !(x1.is_finite() && v1.is_finite() && next.circuit.v.is_finite()) {

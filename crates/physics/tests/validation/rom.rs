@@ -127,7 +127,7 @@ fn rom_rise_time() {
         let m = at_rest(r.flow_speed, r.load, r.t_end);
         let lc = limit_cycle(&m.t, &m.tip, &m.v, &m.p, 0.3).expect("reduced model: whole periods");
         let d = pct(r.rise_time, lc.rise_time);
-        if !(d.abs() <= 15.0) {
+        if d.is_nan() || d.abs() > 15.0 {
             failures.push(format!(
                 "{}: rise time {:.3} s vs {:.3} s ({d:+.1} %)",
                 r.name, lc.rise_time, r.rise_time
