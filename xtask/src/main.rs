@@ -69,8 +69,8 @@ enum Task {
     /// energy; CSV in target/wind.
     Wind(wind::WindArgs),
     /// Identifies the reduced-order harvester from the full model of a preset: its
-    /// data file (crates/physics/data/rom_<preset>.json), the validation references
-    /// and docs/rom_<preset>_report.md with figures.
+    /// data file (`crates/physics/data/rom_<preset>.json`), the validation references
+    /// and `docs/rom_<preset>_report.md` with figures.
     Reduce(reduce::ReduceArgs),
 }
 

@@ -12,7 +12,9 @@
 //! configured by [`config::HarvesterConfig`] and the named [`presets`]. [`signal`]
 //! measures an oscillation: its frequency and the whole periods its RMS values are
 //! taken over. [`wind`] makes the wind records that drive the flow speed (IEC
-//! 61400-1 Kaimal turbulence, calm–gust schedules).
+//! 61400-1 Kaimal turbulence, calm–gust schedules). [`rom`] is the reduced-order
+//! harvester: one flutter mode identified from the full model's transients, with the
+//! full model's own circuit code.
 //!
 //! Data flows one way: [`config`] → mesh → (beam state ⇄ aero lattice/wake ⇄
 //! circuit) per step → outputs.
