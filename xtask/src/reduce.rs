@@ -659,6 +659,8 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
         }
         md.push('\n');
     }
+    let (u_lo, u_hi) = (d.nodes[0].flow_speed, d.nodes[d.nodes.len() - 1].flow_speed);
+    md.push_str(&format!("## What the reduced model leaves out\n\nOne mode: the first bending mode that the starting force leaves ringing at ~7 Hz (visible in the full model's first 0.5 s) is not in it, nor any memory of the wake beyond the amplitude (a growth and a decay through the same amplitude at the same speed share one σ). Between the identified speeds the tables are linear in U. The starting force is not modelled: a run from rest starts at t = 0 with the amplitude identified for it (`start_amplitude`, interpolated in log between the speeds). Outside {u_lo}–{u_hi} m/s and above the identified amplitudes it extrapolates, and says so once. Not in the FMU yet.\n\n"));
     md.push_str("## Time histories\n\n");
     for (name, png) in &figures {
         writeln!(

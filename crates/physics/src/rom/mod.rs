@@ -526,3 +526,92 @@ pub fn limit_cycle(
         rise_time: rise,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::TAU;
+    use std::sync::Arc;
+
+    /// One speed node at 15 m/s with constant σ and ω (at every amplitude).
+    fn constant(sigma: f64, omega: f64, mass: f64) -> (Arc<RomData>, HarvesterConfig) {
+        let mut cfg = crate::presets::preset("paper").expect("preset");
+        cfg.fluid.flow_speed = 15.0;
+        cfg.excitation.force = 0.0;
+        let node = SpeedNode {
+            flow_speed: 15.0,
+            modal_mass: mass,
+            reference_frequency: omega,
+            amplitude_range: [0.0, 1e3],
+            growth: vec![sigma; 3],
+            frequency: vec![omega; 3],
+            start_amplitude: None,
+            tip: [1e-3, 0.0],
+            shape: vec![[0.0, 0.0]; 21],
+            lift: [0.0, 0.0],
+        };
+        let data = RomData {
+            provenance: String::new(),
+            config: cfg.clone(),
+            capacitance: crate::piezo::patch::capacitance(&cfg),
+            amplitudes: vec![0.0, 500.0, 1000.0],
+            nodes: vec![node],
+        };
+        (Arc::new(data), cfg)
+    }
+
+    /// Open circuit (no leakage, Q = 0 from the start): x = A e^{σt} cos(√(ω² − σ²) t)
+    /// from x(0) = A, ẋ(0) = σA; after 0.5 s (13 periods) within 1e-6 of A at the
+    /// RK4 step of 1e-4 s.
+    #[test]
+    fn open_circuit_mode_is_the_damped_oscillator() {
+        let (sigma, omega) = (-2.0, TAU * 26.0);
+        let (data, cfg) = constant(sigma, omega, 3e-11);
+        let mut rom = Reduced::new(data, &cfg).expect("representable");
+        let a = 10.0;
+        // Q = C^S (V + x) = 0 at the start: V = −x
+        let s0 = *rom.state();
+        rom.set_state(RomState {
+            x: a,
+            x_dot: sigma * a,
+            circuit: RectifierState { v: -a, ..s0.circuit },
+            ..s0
+        });
+        let open = Circuit::Resistive { load: f64::INFINITY, leakage: f64::INFINITY };
+        let h = 1e-4;
+        for _ in 0..5000 {
+            rom.step(15.0, &open, h).expect("step");
+        }
+        let t = rom.state().t;
+        let wd = (omega * omega - sigma * sigma).sqrt();
+        let want = a * (sigma * t).exp() * (wd * t).cos();
+        assert!((rom.state().x - want).abs() < 1e-6 * a, "x {} vs {want}", rom.state().x);
+    }
+
+    /// The electrical damping the identification subtracts (module `identify`):
+    /// with σ = 0 and the load R ∥ r, the amplitude decays at
+    /// σ_e = C^S τ/(2m(1 + ω²τ²)), τ = C^S/G. Measured over 1 s within 2 % of it.
+    #[test]
+    fn load_damps_the_mode_as_the_identification_assumes() {
+        let omega = TAU * 26.0;
+        let mass = 3e-11;
+        let (data, cfg) = constant(0.0, omega, mass);
+        let c = data.capacitance;
+        let mut rom = Reduced::new(data, &cfg).expect("representable");
+        rom.set_state(RomState { x: 100.0, ..*rom.state() });
+        let (load, leakage) = (7e6, 4e8);
+        let circuit = Circuit::Resistive { load, leakage };
+        let tau = c / parallel_conductance(load, leakage);
+        let sigma_e = c * tau / (2.0 * mass * (1.0 + omega * omega * tau * tau));
+        let amp = |r: &Reduced| (r.state().x.powi(2) + (r.state().x_dot / omega).powi(2)).sqrt();
+        for _ in 0..2000 {
+            rom.step(15.0, &circuit, 1e-4).expect("step");
+        }
+        let a0 = amp(&rom);
+        for _ in 0..10_000 {
+            rom.step(15.0, &circuit, 1e-4).expect("step");
+        }
+        let measured = -(amp(&rom) / a0).ln() / 1.0;
+        assert!((measured / sigma_e - 1.0).abs() < 0.02, "σ_e {measured} vs {sigma_e}");
+    }
+}
