@@ -90,8 +90,6 @@ pub const CASES: &[Case] = &[
         force: 1.0,
     },
     Case { name: "rest14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify, force: 1.0 },
-    Case { name: "rest14_5", schedule: "0:14.5,1.3:14.5", load: Some(1e6), role: Role::Identify, force: 1.0 },
-    Case { name: "rest15_5", schedule: "0:15.5,1.1:15.5", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest16", schedule: "0:16,1.0:16", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest18", schedule: "0:18,0.8:18", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "weak18", schedule: "0:18,0.7:18", load: Some(1e6), role: Role::Identify, force: 0.01 },
