@@ -378,10 +378,10 @@ fn report(
     let _ = writeln!(r, "## Free vibration (Fig. 8)\n\n![Fig. 8](fig8.png)\n");
     let _ = writeln!(
         r,
-        "Preset `free_vibration` with the discretisation of `{}`: released at rest from a static deflection of the \
-         beam's centre of {} m (§3.1: \"an initial deflection of 0.04 m was applied at the center point\"; the tip \
-         starts at {} m), still air, R = 1 MΩ, {} s. The paper measured the centre of the beam: the figure shows \
-         it{}.\n",
+        "Preset `free_vibration` with the discretisation of `{}`: released at rest from a static deflection (the \
+         centre of the beam starts at {} m, the tip at {} m; §3.1 applies 0.04 m \"at the center point\", the \
+         preset at the tip: docs/paper.md), still air, R = 1 MΩ, {} s. The paper measured the centre of the beam: \
+         the figure shows it{}.\n",
         args.preset,
         num(centre.x0, 3),
         num(tip.x0, 3),

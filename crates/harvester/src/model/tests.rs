@@ -764,7 +764,6 @@ fn the_initial_deflection_is_applied_at_its_position() {
     assert!((o.probe_displacement - 0.01).abs() <= 1e-8 * length, "{o:?}");
     assert!(o.tip_displacement > 0.02, "the tip beyond the deflected centre: {o:?}");
 
-
     for x in [0.0, length * 1.01] {
         let mut off = M::new();
         off.set_string(vr("preset"), "coarse").unwrap();
