@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_coarse" guid="{4bddcd58-66fc-745f-e658-6936fef9eeb4}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset coarse" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_coarse" guid="{2d52a655-ff5c-70d0-5fe1-9720ea13ece9}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset coarse" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester_coarse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -409,66 +409,70 @@
       <Real min="0" max="1000000" start="10"/>
     </ScalarVariable>
     <!-- index 73 -->
+    <ScalarVariable name="aero.lattice_convection_core" valueReference="812" description="least vortex core of the bound lattice&apos;s segments in the free wake&apos;s convection, as a fraction of the chordwise panel length (docs/robustness.md)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="10" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 74 -->
     <ScalarVariable name="aero.free_wake" valueReference="805" description="convect the wake with the local velocity (false: with the free stream)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 74 -->
+    <!-- index 75 -->
     <ScalarVariable name="aero.symmetric" valueReference="806" description="use the mid-span symmetry plane (exact without torsion)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 75 -->
+    <!-- index 76 -->
     <ScalarVariable name="aero.lattice_per_step" valueReference="809" description="build the lattice&apos;s influence matrix once per time step instead of at every coupling sub-iteration (the fast preset&apos;s)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 76 -->
+    <!-- index 77 -->
     <ScalarVariable name="aero.added_mass_at_ring_centre" valueReference="810" description="apply the non-circulatory pressure at the ring centres (keeps the bending modes above the flutter band stable without structural damping; lowers the limit cycle on a given lattice: docs/robustness.md)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 77 -->
+    <!-- index 78 -->
     <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="100000" start="400"/>
     </ScalarVariable>
-    <!-- index 78 -->
+    <!-- index 79 -->
     <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" displayUnit="ms" min="1e-6" max="1" start="2e-4" nominal="1e-4"/>
     </ScalarVariable>
-    <!-- index 79 -->
+    <!-- index 80 -->
     <ScalarVariable name="solver.rho_inf" valueReference="901" description="spectral radius at infinity of the generalised-alpha scheme" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="1" start="0.9"/>
     </ScalarVariable>
-    <!-- index 80 -->
+    <!-- index 81 -->
     <ScalarVariable name="solver.newton_tolerance" valueReference="902" description="relative residual tolerance of the Newton iteration" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-8" nominal="1e-8"/>
     </ScalarVariable>
-    <!-- index 81 -->
+    <!-- index 82 -->
     <ScalarVariable name="solver.newton_max_iterations" valueReference="903" description="maximum Newton iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="20"/>
     </ScalarVariable>
-    <!-- index 82 -->
+    <!-- index 83 -->
     <ScalarVariable name="solver.coupling_tolerance" valueReference="904" description="relative tolerance of the aero-structure sub-iterations" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-16" max="1" start="1e-6" nominal="1e-6"/>
     </ScalarVariable>
-    <!-- index 83 -->
+    <!-- index 84 -->
     <ScalarVariable name="solver.coupling_max_iterations" valueReference="905" description="maximum aero-structure sub-iterations per step" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000" start="30"/>
     </ScalarVariable>
-    <!-- index 84 -->
+    <!-- index 85 -->
     <ScalarVariable name="solver.trailing_edge_travel" valueReference="906" description="largest trailing-edge travel per internal step as a fraction of the chordwise panel length; a step that would move the trailing edge further is done as 2^k equal sub-steps (k &lt;= 4); 0: off" causality="parameter" variability="fixed" initial="exact">
       <Real min="0" max="10" start="0"/>
     </ScalarVariable>
-    <!-- index 85 -->
+    <!-- index 86 -->
     <ScalarVariable name="solver.threads" valueReference="950" description="worker threads of this instance (0: automatic: $RAYON_NUM_THREADS if set, else one per core, at most 8); the importer&apos;s thread waits while they work; results are bit-identical for any count" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="64" start="0"/>
     </ScalarVariable>
-    <!-- index 86 -->
+    <!-- index 87 -->
     <ScalarVariable name="excitation.force" valueReference="1000" description="total distributed force (+z) that starts the flutter, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N" displayUnit="mN" min="-100" max="100" start="0.093" nominal="0.1"/>
     </ScalarVariable>
-    <!-- index 87 -->
+    <!-- index 88 -->
     <ScalarVariable name="excitation.duration" valueReference="1001" description="duration of the starting force from t = 0, paper §3.2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1000000" start="0.1"/>
     </ScalarVariable>
-    <!-- index 88 -->
+    <!-- index 89 -->
     <ScalarVariable name="initial.tip_deflection" valueReference="1100" description="initial static tip deflection released at rest, paper §3.1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" min="-10" max="10" start="0" nominal="0.01"/>
     </ScalarVariable>
@@ -494,24 +498,24 @@
       <Unknown index="20" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="4" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="5" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="6" dependencies="1 2 3 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="7" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="8" dependencies="1 2 3 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="9" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="10" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="11" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="12" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="13" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="14" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="15" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="16" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="17" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="18" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="19" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="20" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
-      <Unknown index="47" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88"/>
+      <Unknown index="4" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="5" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="6" dependencies="1 2 3 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="7" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="8" dependencies="1 2 3 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="9" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="10" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="11" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="12" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="13" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="14" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="15" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="16" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="17" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="18" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="19" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="20" dependencies="1 2 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
+      <Unknown index="47" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 64 65 66 67 68 69 70 71 72 73 74 75 76 77 78 79 80 81 82 83 84 85 86 87 88 89"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

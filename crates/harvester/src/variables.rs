@@ -1034,6 +1034,14 @@ pub static VARIABLES: &[Variable] = &[
         "Squire's eddy-viscosity factor delta of the wake cores' viscous growth r_c^2 = r_c0^2 + 4 alpha delta nu age (0: constant cores)",
         aero.wake_core_growth
     ),
+    real!(
+        812,
+        "aero.lattice_convection_core",
+        None,
+        [0.0, 10.0],
+        "least vortex core of the bound lattice's segments in the free wake's convection, as a fraction of the chordwise panel length (docs/robustness.md)",
+        aero.lattice_convection_core
+    ),
     boolean!(
         805,
         "aero.free_wake",

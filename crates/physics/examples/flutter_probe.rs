@@ -14,6 +14,120 @@ fn clearance(h: &Harvester) -> String {
     }
 }
 
+/// With `LAYER` set: the committed wake points' distances to the plate's mid-surface
+/// (the beam curve sampled at 4M + 1 points): the smallest distance of a point whose
+/// foot lies strictly inside the chord, its line index, the number of such points
+/// within Δs/4, and the number of points that changed side since the last commit
+/// (line r now is line r − 1 then).
+struct Layer {
+    prev: Vec<f64>,
+    crossings: usize,
+}
+
+impl Layer {
+    fn report(&mut self, h: &Harvester) -> String {
+        if std::env::var("LAYER").is_err() {
+            return String::new();
+        }
+        let (Some(u), Some(st)) = (h.uvlm(), h.state().aero.as_ref()) else { return String::new() };
+        let beam = h.beam();
+        let n = beam.dim();
+        let q = &h.state().structure.q[..n];
+        let c = beam.length();
+        let m = u.lattice().m();
+        let ds = c / m as f64;
+        let pts: Vec<[f64; 2]> = (0..=4 * m).map(|i| beam.position(q, c * i as f64 / (4 * m) as f64)).collect();
+        let corners = st.corners;
+        let mut signed = vec![f64::NAN; st.lines.len()];
+        let mut foot = vec![0.0; st.lines.len()];
+        let (mut dmin, mut rmin, mut near) = (f64::INFINITY, 0, 0);
+        for (k, p) in st.lines.iter().enumerate() {
+            let (mut best, mut sd, mut interior) = (f64::INFINITY, 0.0, false);
+            for i in 0..pts.len() - 1 {
+                let (a, b) = (pts[i], pts[i + 1]);
+                let t = [b[0] - a[0], b[1] - a[1]];
+                let l2 = t[0] * t[0] + t[1] * t[1];
+                let r = [p[0] - a[0], p[2] - a[1]];
+                let s = ((r[0] * t[0] + r[1] * t[1]) / l2).clamp(0.0, 1.0);
+                let f = [a[0] + s * t[0] - p[0], a[1] + s * t[1] - p[2]];
+                let d = f[0].hypot(f[1]);
+                if d < best {
+                    best = d;
+                    sd = (t[0] * r[1] - t[1] * r[0]) / l2.sqrt();
+                    interior = !((i == 0 && s == 0.0) || (i == pts.len() - 2 && s == 1.0));
+                    foot[k] = (i as f64 + s) / (4 * m) as f64;
+                }
+            }
+            if interior {
+                signed[k] = sd;
+                if best < dmin {
+                    dmin = best;
+                    rmin = k / corners;
+                }
+                if best < 0.25 * ds {
+                    near += 1;
+                }
+            }
+        }
+        let mut which = String::new();
+        for (k, sd) in signed.iter().enumerate() {
+            if k >= corners {
+                let before = self.prev.get(k - corners).copied().unwrap_or(f64::NAN);
+                if sd.is_finite() && before.is_finite() && sd * before < 0.0 {
+                    self.crossings += 1;
+                    which += &format!(" [line {} s/c {:.3} {:+.2}→{:+.2} mm]", k / corners, foot[k], 1e3 * before, 1e3 * sd);
+                }
+            }
+        }
+        self.prev = signed;
+        // The committed wake segment inducing the largest speed at a collocation
+        // point (singular kernel with the lattice core, as in the solve).
+        let nn = corners - 1;
+        let rc = u.lattice().core_radius();
+        let y = u.lattice().y();
+        let rows = st.wake_gamma.len() / nn;
+        let g = |r: usize, j: usize| if r < rows && j < nn { st.wake_gamma[r * nn + j] } else { 0.0 };
+        let mut worst = (0.0, String::new());
+        let colloc: Vec<[f64; 2]> = (0..m).map(|k| beam.position(q, (k as f64 + 0.75) * ds)).collect();
+        let nl = st.lines.len() / corners;
+        for (k, cp) in colloc.iter().enumerate() {
+            for jj in 0..nn {
+                let t = [cp[0], 0.5 * (y[jj] + y[jj + 1]), cp[1]];
+                let mut seg = |a: [f64; 3], b: [f64; 3], gam: f64, what: String| {
+                    let r1 = [t[0] - a[0], t[1] - a[1], t[2] - a[2]];
+                    let r2 = [t[0] - b[0], t[1] - b[1], t[2] - b[2]];
+                    let r0 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+                    let x = [r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2], r1[0] * r2[1] - r1[1] * r2[0]];
+                    let x2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+                    let n1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
+                    let n2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
+                    let l2 = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
+                    let f = (r0[0] * (r1[0] / n1 - r2[0] / n2) + r0[1] * (r1[1] / n1 - r2[1] / n2) + r0[2] * (r1[2] / n1 - r2[2] / n2))
+                        / (x2 * x2 + (l2 * rc * rc).powi(2)).sqrt();
+                    let v = (gam / (4.0 * std::f64::consts::PI) * f * x2.sqrt()).abs();
+                    let h = (x2 / l2).sqrt();
+                    if v > worst.0 {
+                        worst = (v, format!("{what} Γ {gam:+.3} h {:.2} mm len {:.1} mm colloc {k}", 1e3 * h, 1e3 * l2.sqrt()));
+                    }
+                };
+                for r in 0..nl {
+                    for j in 0..nn {
+                        let up = if r == 0 { 0.0 } else { g(r - 1, j) };
+                        seg(st.lines[r * corners + j], st.lines[r * corners + j + 1], g(r, j) - up, format!("span r{r} j{j}"));
+                    }
+                    if r + 1 < nl {
+                        for j in 0..=nn {
+                            let left = if j > 0 { g(r, j - 1) } else { 0.0 };
+                            seg(st.lines[r * corners + j], st.lines[(r + 1) * corners + j], left - g(r, j), format!("stream r{r} j{j}"));
+                        }
+                    }
+                }
+            }
+        }
+        format!("  layer {:.3} mm (line {rmin}) near {near} crossed {}  worst {:.0} m/s {}{which}", 1e3 * dmin, self.crossings, worst.0, worst.1)
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let u: f64 = args.get(1).map(|s| s.parse().unwrap()).unwrap_or(15.0);
@@ -50,6 +164,9 @@ fn main() {
     if let Ok(v) = std::env::var("GROWTH") {
         cfg.aero.wake_core_growth = v.parse().unwrap();
     }
+    if let Ok(v) = std::env::var("LCORE") {
+        cfg.aero.lattice_convection_core = v.parse().unwrap();
+    }
     if let Ok(v) = std::env::var("MAXROWS") {
         cfg.aero.max_wake_rows = v.parse().unwrap();
     }
@@ -77,6 +194,7 @@ fn main() {
     let mut m_tip = flutter_physics::coupled::monitor::WindowMonitor::new(win);
     let mut m_v = flutter_physics::coupled::monitor::WindowMonitor::new(win);
     let mut m_p = flutter_physics::coupled::monitor::WindowMonitor::new(win);
+    let mut layer = Layer { prev: Vec::new(), crossings: 0 };
     for k in 0..steps {
         let r = match h.step(&inputs, dt) {
             Ok(r) => r,
@@ -92,6 +210,7 @@ fn main() {
         pieces += r.subdivisions;
         halved += r.halvings;
         shortest = shortest.min(r.shortest_step);
+        let lay = layer.report(&h);
         {
             let s = h.snapshot(circuit);
             m_tip.push(s.time, s.tip_displacement);
@@ -104,7 +223,7 @@ fn main() {
         if k % every == 0 {
             let s = h.snapshot(circuit);
             println!(
-                "t {:.4} tip {:+.5} m  V {:+.4}  lift {:+.5} N  sub {} newton {} wake {}{}",
+                "t {:.4} tip {:+.5} m  V {:+.4}  lift {:+.5} N  sub {} newton {} wake {}{}{}",
                 s.time,
                 s.tip_displacement,
                 s.circuit.voltage,
@@ -112,7 +231,8 @@ fn main() {
                 r.sub_iterations,
                 r.newton_iterations,
                 h.uvlm().map_or(0, |u| u.wake_rows()),
-                clearance(&h)
+                clearance(&h),
+                lay
             );
         }
     }

@@ -528,6 +528,28 @@ pub struct AeroConfig {
     /// at the wake's end) and δ = 10 moves the limit cycles at 15–20 m/s by less than
     /// 0.1 %.
     pub wake_core_growth: f64,
+    /// The least vortex core of the bound lattice's segments (and the shed row's) in
+    /// the free wake's convection, as a fraction [-] of the chordwise panel length
+    /// Δs: they convect the wake with the core max(`wake_core_radius` c,
+    /// `lattice_convection_core` Δs). Where the wake acts on the lattice
+    /// (the AIC, its normal wash, the loads) the core stays `core_radius`.
+    ///
+    /// Why: the bound lattice is a vortex sheet discretised by lines Δs apart.
+    /// Its velocity is the continuous sheet's only at distances of order Δs/2 and
+    /// more (the discrete lines' error decays like e^{−2πd/Δs}: 4 % at d = Δs/2,
+    /// 21 % at Δs/4); nearer, a wake point is moved by the nearest bound line alone.
+    /// The same argument as for the wake's own core (Krasny: a regularisation of
+    /// the order of the element spacing), applied to the bound sheet. At large
+    /// amplitude the plate sweeps its near wake over its last panels, and on
+    /// `coarse` (Δs = 10.8 mm, where 2 % of the chord is a quarter panel) the wake
+    /// points there were stretched into segments of 20–60 mm, crossed the plate
+    /// and passed its collocation points at 1.7–3 mm, and the coupling failed at
+    /// 30 m/s after 0.097 s; with Δs/2 it runs 1 s (`docs/robustness.md`, The plate
+    /// meeting its wake; 0.35 Δs also runs, 0.3 Δs fails at 0.145 s). Default 0.5:
+    /// it changes only lattices with Δs/2 > `wake_core_radius` c, i.e. fewer than
+    /// 25 chordwise panels with the defaults (`coarse`; `medium`, `paper` and every
+    /// prescribed wake are bit-identical).
+    pub lattice_convection_core: f64,
     /// Convect the wake at the local velocity (true, free wake) or at the free
     /// stream (false, prescribed wake).
     pub free_wake: bool,
@@ -576,6 +598,7 @@ impl AeroConfig {
             core_radius: 0.05,
             wake_core_radius: 0.02,
             wake_core_growth: 10.0,
+            lattice_convection_core: 0.5,
             free_wake: true,
             symmetric: true,
             max_wake_rows: 400,

@@ -151,6 +151,9 @@ pub struct Uvlm {
     /// 4 α δ ν [m²/s]: the growth rate of the squared core radius of a wake vortex
     /// with its age ([`wake::core_radius_at_age`]).
     core_growth: f64,
+    /// `aero.lattice_convection_core` × Δs \[m\]: the least core of the bound
+    /// lattice's segments (and the shed row's) in the free wake's convection.
+    lattice_convection_core: f64,
     /// `aero.added_mass_at_ring_centre`: where the loads put ρ ∂Γ/∂t.
     added_mass_at_ring_centre: bool,
     direct_aic: bool,
@@ -175,10 +178,17 @@ impl Uvlm {
                 fluid.kinematic_viscosity
             )));
         }
+        if !(aero.lattice_convection_core >= 0.0 && aero.lattice_convection_core.is_finite()) {
+            return Err(AeroError::Config(format!(
+                "lattice_convection_core {} must be ≥ 0",
+                aero.lattice_convection_core
+            )));
+        }
         if aero.wake_length.is_nan() || aero.wake_length < 0.0 {
             return Err(AeroError::Config(format!("wake_length {} must be ≥ 0", aero.wake_length)));
         }
         let (m, n) = (lattice.m(), lattice.n());
+        let lattice_convection_core = aero.lattice_convection_core * lattice.panel_length();
         Ok(Self {
             layout: Layout::new(m, n, aero.symmetric),
             lattice,
@@ -187,6 +197,7 @@ impl Uvlm {
             max_wake_rows: aero.max_wake_rows,
             free_wake: aero.free_wake,
             core_growth: 4.0 * wake::LAMB_OSEEN_ALPHA * aero.wake_core_growth * fluid.kinematic_viscosity,
+            lattice_convection_core,
             added_mass_at_ring_centre: aero.added_mass_at_ring_centre,
             direct_aic: false,
             state: AeroState::initial(m, n),
@@ -779,12 +790,15 @@ impl Uvlm {
         rings.extend_from_slice(wg);
         // The velocities that convect the wake are regularised by the wake core
         // on every segment, bound ones included (the newest wake lines pass
-        // within a fraction of Δs of the lattice's trailing segments).
+        // within a fraction of Δs of the lattice's trailing segments); the bound
+        // segments by at least the lattice's convection core, a fraction of their
+        // spacing Δs (`aero.lattice_convection_core`).
         // The wake's segments (from line M + 1 on) grow their core with their age.
         let rw = self.lattice.core_radius().max(self.lattice.wake_core_radius());
+        let rb = rw.max(self.lattice_convection_core);
         let (m1, growth) = (self.layout.m + 1, self.core_growth);
         kernel::Sheet::from_rings(&sheet_lines, c, &rings, |r| {
-            if r < m1 { rw } else { wake::aged_core(rw, age[r - m1], growth) }
+            if r < m1 { rb } else { wake::aged_core(rw, age[r - m1], growth) }
         })
     }
 }
