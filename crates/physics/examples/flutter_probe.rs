@@ -36,7 +36,8 @@ impl Layer {
         let c = beam.length();
         let m = u.lattice().m();
         let ds = c / m as f64;
-        let pts: Vec<[f64; 2]> = (0..=4 * m).map(|i| beam.position(q, c * i as f64 / (4 * m) as f64)).collect();
+        let pts: Vec<[f64; 2]> =
+            (0..=4 * m).map(|i| beam.position(q, c * i as f64 / (4 * m) as f64)).collect();
         let corners = st.corners;
         let mut signed = vec![f64::NAN; st.lines.len()];
         let mut foot = vec![0.0; st.lines.len()];
@@ -75,7 +76,13 @@ impl Layer {
                 let before = self.prev.get(k - corners).copied().unwrap_or(f64::NAN);
                 if sd.is_finite() && before.is_finite() && sd * before < 0.0 {
                     self.crossings += 1;
-                    which += &format!(" [line {} s/c {:.3} {:+.2}→{:+.2} mm]", k / corners, foot[k], 1e3 * before, 1e3 * sd);
+                    which += &format!(
+                        " [line {} s/c {:.3} {:+.2}→{:+.2} mm]",
+                        k / corners,
+                        foot[k],
+                        1e3 * before,
+                        1e3 * sd
+                    );
                 }
             }
         }
@@ -97,34 +104,63 @@ impl Layer {
                     let r1 = [t[0] - a[0], t[1] - a[1], t[2] - a[2]];
                     let r2 = [t[0] - b[0], t[1] - b[1], t[2] - b[2]];
                     let r0 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-                    let x = [r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2], r1[0] * r2[1] - r1[1] * r2[0]];
+                    let x = [
+                        r1[1] * r2[2] - r1[2] * r2[1],
+                        r1[2] * r2[0] - r1[0] * r2[2],
+                        r1[0] * r2[1] - r1[1] * r2[0],
+                    ];
                     let x2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
                     let n1 = (r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]).sqrt();
                     let n2 = (r2[0] * r2[0] + r2[1] * r2[1] + r2[2] * r2[2]).sqrt();
                     let l2 = r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2];
-                    let f = (r0[0] * (r1[0] / n1 - r2[0] / n2) + r0[1] * (r1[1] / n1 - r2[1] / n2) + r0[2] * (r1[2] / n1 - r2[2] / n2))
+                    let f = (r0[0] * (r1[0] / n1 - r2[0] / n2)
+                        + r0[1] * (r1[1] / n1 - r2[1] / n2)
+                        + r0[2] * (r1[2] / n1 - r2[2] / n2))
                         / (x2 * x2 + (l2 * rc * rc).powi(2)).sqrt();
                     let v = (gam / (4.0 * std::f64::consts::PI) * f * x2.sqrt()).abs();
                     let h = (x2 / l2).sqrt();
                     if v > worst.0 {
-                        worst = (v, format!("{what} Γ {gam:+.3} h {:.2} mm len {:.1} mm colloc {k}", 1e3 * h, 1e3 * l2.sqrt()));
+                        worst = (
+                            v,
+                            format!(
+                                "{what} Γ {gam:+.3} h {:.2} mm len {:.1} mm colloc {k}",
+                                1e3 * h,
+                                1e3 * l2.sqrt()
+                            ),
+                        );
                     }
                 };
                 for r in 0..nl {
                     for j in 0..nn {
                         let up = if r == 0 { 0.0 } else { g(r - 1, j) };
-                        seg(st.lines[r * corners + j], st.lines[r * corners + j + 1], g(r, j) - up, format!("span r{r} j{j}"));
+                        seg(
+                            st.lines[r * corners + j],
+                            st.lines[r * corners + j + 1],
+                            g(r, j) - up,
+                            format!("span r{r} j{j}"),
+                        );
                     }
                     if r + 1 < nl {
                         for j in 0..=nn {
                             let left = if j > 0 { g(r, j - 1) } else { 0.0 };
-                            seg(st.lines[r * corners + j], st.lines[(r + 1) * corners + j], left - g(r, j), format!("stream r{r} j{j}"));
+                            seg(
+                                st.lines[r * corners + j],
+                                st.lines[(r + 1) * corners + j],
+                                left - g(r, j),
+                                format!("stream r{r} j{j}"),
+                            );
                         }
                     }
                 }
             }
         }
-        format!("  layer {:.3} mm (line {rmin}) near {near} crossed {}  worst {:.0} m/s {}{which}", 1e3 * dmin, self.crossings, worst.0, worst.1)
+        format!(
+            "  layer {:.3} mm (line {rmin}) near {near} crossed {}  worst {:.0} m/s {}{which}",
+            1e3 * dmin,
+            self.crossings,
+            worst.0,
+            worst.1
+        )
     }
 }
 

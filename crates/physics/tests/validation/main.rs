@@ -6,3 +6,4 @@ mod aero;
 mod beam;
 mod coupled;
 mod high_modes;
+mod plate_meets_wake;

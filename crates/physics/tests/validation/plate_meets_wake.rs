@@ -1,0 +1,55 @@
+//! The plate meeting its own free wake at large amplitude (issue 15, item 2).
+
+use flutter_physics::coupled::harvester::{Harvester, StepInputs};
+use flutter_physics::coupled::monitor::WindowMonitor;
+use flutter_physics::presets::preset;
+
+/// The coarse preset (12 × 4 panels, free wake, 2e-4 s) at a constant 30 m/s from
+/// the §3.2 start: the tip reaches about half the beam length and the plate sweeps
+/// its near wake over its last panels. Before `aero.lattice_convection_core` (the
+/// bound lattice convected the wake with the 2.6 mm wake core, a quarter of this
+/// lattice's 10.8 mm panels) the wake points there were stretched into segments of
+/// 20–60 mm, crossed the plate and passed its last collocation points at 1.7–3 mm,
+/// and the coupling failed at t = 0.097 s even after halving the step to Δt/16
+/// (`docs/robustness.md`, The plate meeting its wake).
+///
+/// Reference: issue 15, item 1 (a preset runs a 30 m/s gust to its end without a
+/// discard) and the physics of a flutter limit cycle. Tolerances: every step of 1 s
+/// succeeds with finite outputs; over the last 0.5 s the motion is a limit cycle,
+/// not a blow-up, whose frequency is the coupled first mode's, 25–35 Hz (27 Hz at
+/// 17 m/s), and whose RMS tip lies between 1 cm and half the
+/// beam length (measured 31.26 Hz and 47.6 mm; 21 s of wall time). Suspect `aero::solver`
+/// (`convection_sheet`) or `coupled::harvester` on failure.
+#[test]
+fn coarse_preset_runs_a_second_at_30_m_s_with_its_free_wake() {
+    let mut cfg = preset("coarse").unwrap();
+    cfg.fluid.flow_speed = 30.0;
+    let mut h = Harvester::new(&cfg).unwrap();
+    let circuit = h.resistive(cfg.circuit.load_resistance);
+    let inputs = StepInputs { flow_speed: 30.0, circuit };
+    let dt = cfg.solver.time_step;
+    let mut tip = WindowMonitor::new(0.5);
+    for k in 0..(1.0 / dt).round() as usize {
+        h.step(&inputs, dt).unwrap_or_else(|e| {
+            panic!("aero::solver (plate meets its wake): step {k} at {:.4} s: {e}", h.time())
+        });
+        let s = h.snapshot(circuit);
+        assert!(
+            s.tip_displacement.is_finite() && s.lift.is_finite() && s.circuit.voltage.is_finite(),
+            "coupled::harvester: non-finite output at {:.4} s",
+            s.time
+        );
+        tip.push(s.time, s.tip_displacement);
+    }
+    let (f, rms) = (tip.frequency(), tip.rms());
+    println!(
+        "coarse at 30 m/s: 1 s without a failure; f {f:.3} Hz, RMS tip {:.2} mm over the last 0.5 s",
+        1e3 * rms
+    );
+    assert!((25.0..35.0).contains(&f), "coupled::harvester: limit-cycle frequency {f} Hz at 30 m/s");
+    let len = cfg.beam.length;
+    assert!(
+        rms > 0.01 && rms < 0.5 * len,
+        "coupled::harvester: RMS tip {rms} m at 30 m/s is not a bounded limit cycle"
+    );
+}
