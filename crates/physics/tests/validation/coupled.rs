@@ -147,7 +147,8 @@ fn electromechanical_energy_balance() {
 /// t = 0.378 s (`aero.wake_core_radius`). Reference: a smooth limit cycle at ~27 Hz,
 /// whose second difference over Δt = 2e-4 s is ~(ωΔt)² ≈ 1.2e-3 of its amplitude.
 /// Tolerance: the run reaches 0.45 s and the roughness stays below 5 % of the lift's
-/// RMS (measured 0.85 %; 1.30 % with constant wake cores, `aero.wake_core_growth` = 0). Suspect `aero::solver` (commit: wake convection) or
+/// RMS (measured 0.71 %; 0.85 % before `aero.lattice_convection_core`, 1.30 % with
+/// constant wake cores, `aero.wake_core_growth` = 0). Suspect `aero::solver` (commit: wake convection) or
 /// `coupled::harvester` on failure.
 #[test]
 fn regression_free_wake_large_amplitude_limit_cycle_runs_through() {
