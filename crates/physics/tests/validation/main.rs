@@ -6,4 +6,5 @@ mod aero;
 mod beam;
 mod coupled;
 mod high_modes;
+mod plate_meets_wake;
 mod rom;
