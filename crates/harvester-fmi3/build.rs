@@ -1,13 +1,8 @@
-//! Restricts the cdylib's exported symbols to the fmi3 functions (linker version
-//! script `fmu-build/exports-fmi3.map` at the workspace root; check with
-//! `nm -D --defined-only`). The harvester rlib is linked without its fmi2 exports
-//! (feature `fmi2-exports` off), so it passes no version script of its own.
+//! The FMI 3.0 library exports the fmi3 functions only (`fmu-build/link_exports.rs`).
+//! The harvester rlib exports no C symbol and passes no version script.
+
+include!("../../fmu-build/link_exports.rs");
 
 fn main() {
-    let map = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fmu-build/exports-fmi3.map");
-    println!("cargo:rerun-if-changed={map}");
-    let os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
-    if os == "linux" {
-        println!("cargo:rustc-cdylib-link-arg=-Wl,--version-script={map}");
-    }
+    link_exports("exports-fmi3.map", "exports-fmi3.def");
 }

@@ -56,13 +56,13 @@ pub fn fmi3_path_of(variant: &Variant) -> PathBuf {
 /// The binaries directories of an FMU: FMI 2.0's platform names, FMI 3.0's platform
 /// tuples (FMI 3.0 §2.5.1.4).
 #[derive(Clone, Copy)]
-struct BinaryDirs {
-    linux: &'static str,
-    windows: &'static str,
+pub struct BinaryDirs {
+    pub linux: &'static str,
+    pub windows: &'static str,
 }
 
-const FMI2_DIRS: BinaryDirs = BinaryDirs { linux: "linux64", windows: "win64" };
-const FMI3_DIRS: BinaryDirs = BinaryDirs { linux: "x86_64-linux", windows: "x86_64-windows" };
+pub const FMI2_DIRS: BinaryDirs = BinaryDirs { linux: "linux64", windows: "win64" };
+pub const FMI3_DIRS: BinaryDirs = BinaryDirs { linux: "x86_64-linux", windows: "x86_64-windows" };
 
 /// The reference run stored in each FMU (documentation/reference_results.csv): its
 /// default experiment with every start value.
@@ -124,14 +124,17 @@ pub fn build() -> Result<PathBuf, String> {
 /// path.
 pub fn build_for(platforms: Platforms) -> Result<PathBuf, String> {
     check_generated()?;
-    // The zig-linked builds are the only builds of the FMU libraries. One invocation
-    // per platform for both FMI 2.0 FMU libraries (one feature resolution, so the
-    // physics is compiled once per platform), and one for the FMI 3.0 library: a thin
-    // cdylib over the harvester's rlib built without its fmi2 exports (a second
-    // feature resolution: the harvester crate is compiled again, the physics reused).
-    let libraries: [&[&str]; 2] = [
-        &["--package", "flutter_harvester", "--package", "flutter_circuit", "--lib"],
-        &["--package", "flutter_harvester_fmi3", "--lib"],
+    // The zig-linked builds are the only builds of the FMU libraries: one invocation
+    // per platform for the three FMU libraries, each a thin cdylib with the exports of
+    // one FMI version over its model's rlib (the rlibs export no C symbol).
+    let packages = [
+        "--package",
+        "flutter_harvester_fmi2",
+        "--package",
+        "flutter_harvester_fmi3",
+        "--package",
+        "flutter_circuit_fmi2",
+        "--lib",
     ];
     let linux = format!("{LINUX_TARGET}.{GLIBC}");
     let mut targets = vec![("linux64", linux.as_str())];
@@ -144,18 +147,17 @@ pub fn build_for(platforms: Platforms) -> Result<PathBuf, String> {
         targets.push(("win64", crate::win64::WINDOWS_TARGET));
     }
     for (what, target) in targets {
-        for (fmi, packages) in ["FMI 2.0", "FMI 3.0"].iter().zip(libraries) {
-            let mut args = vec!["zigbuild", "--profile", PROFILE, "--target", target];
-            args.extend(packages);
-            zigbuild(&format!("the {fmi} FMUs' {what} libraries"), &args)?;
-        }
+        let mut args = vec!["zigbuild", "--profile", PROFILE, "--target", target];
+        args.extend(packages);
+        zigbuild(&format!("the FMUs' {what} libraries"), &args)?;
     }
-    let windows = |file: &str| (platforms == Platforms::All).then(|| windows_library_dir().join(file));
+    let all = platforms == Platforms::All;
+    let windows = |file: &str| all.then(|| windows_library_dir().join(file));
     let built = Libraries {
-        linux: library_dir().join("libflutter_harvester.so"),
-        windows: windows("flutter_harvester.dll"),
+        linux: library_dir().join("libflutter_harvester_fmi2.so"),
+        windows: windows("flutter_harvester_fmi2.dll"),
     };
-    let notices = crate::licenses::notices("flutter_harvester")?;
+    let notices = crate::licenses::notices("flutter_harvester_fmi2", all)?;
     eprintln!("==> {} license notices (documentation/licenses/)", notices.len());
     for variant in variables::VARIANTS {
         package(variant, &built, &notices)?;
@@ -164,11 +166,11 @@ pub fn build_for(platforms: Platforms) -> Result<PathBuf, String> {
         linux: library_dir().join("libflutter_harvester_fmi3.so"),
         windows: windows("flutter_harvester_fmi3.dll"),
     };
-    let notices3 = crate::licenses::notices("flutter_harvester_fmi3")?;
+    let notices3 = crate::licenses::notices("flutter_harvester_fmi3", all)?;
     for variant in variables::VARIANTS {
         package_fmi3(variant, &built3, &notices3)?;
     }
-    circuit(windows(&format!("{}.dll", flutter_circuit::variables::MODEL_IDENTIFIER)))?;
+    circuit(windows("flutter_circuit_fmi2.dll"))?;
     Ok(fmu_path())
 }
 
@@ -204,15 +206,15 @@ pub fn circuit_fmu_path() -> PathBuf {
 /// description, its library and the license notices of what it links.
 fn circuit(windows: Option<PathBuf>) -> Result<(), String> {
     use flutter_circuit::variables as circuit;
-    let built =
-        Libraries { linux: library_dir().join(format!("lib{}.so", circuit::MODEL_IDENTIFIER)), windows };
+    let windows_built = windows.is_some();
+    let built = Libraries { linux: library_dir().join("libflutter_circuit_fmi2.so"), windows };
     let staging = root().join("fmu-build").join("staging").join(circuit::MODEL_NAME);
     let _ = std::fs::remove_dir_all(&staging);
     let licenses = staging.join("documentation").join("licenses");
     std::fs::create_dir_all(&licenses).map_err(|e| format!("{}: {e}", licenses.display()))?;
     copy(&root().join(circuit::MODEL_DESCRIPTION_PATH), &staging.join("modelDescription.xml"))?;
     let so = built.stage(&staging, circuit::MODEL_IDENTIFIER, FMI2_DIRS)?;
-    for n in crate::licenses::notices("flutter_circuit")? {
+    for n in crate::licenses::notices("flutter_circuit_fmi2", windows_built)? {
         std::fs::write(licenses.join(&n.file), &n.text).map_err(|e| format!("{}: {e}", n.file))?;
     }
     let out = circuit_fmu_path();

@@ -86,29 +86,30 @@ pub fn newer_than(data: &[u8], max: &str) -> Result<Vec<Need>, String> {
     Ok(out)
 }
 
+/// The shipped FMUs (FMI 2.0 and 3.0, and the circuit FMU): beside
+/// `$FLUTTER_HARVESTER_FMU` (as the other FMU tests find them) or in target/fmu.
+#[cfg(test)]
+pub fn shipped_fmus() -> Vec<std::path::PathBuf> {
+    use std::path::PathBuf;
+    let dir = std::env::var_os("FLUTTER_HARVESTER_FMU")
+        .map(|p| PathBuf::from(p).parent().expect("an FMU path has a parent").to_path_buf())
+        .unwrap_or_else(|| crate::target_dir().join("fmu"));
+    let mut fmus: Vec<PathBuf> = flutter_harvester::variables::VARIANTS
+        .iter()
+        .flat_map(|v| {
+            [dir.join(format!("{}.fmu", v.model_name)), dir.join(format!("{}-fmi3.fmu", v.model_name))]
+        })
+        .collect();
+    fmus.push(dir.join(format!("{}.fmu", flutter_circuit::variables::MODEL_NAME)));
+    fmus
+}
+
 #[cfg(test)]
 mod tests {
     use std::io::Read;
-    use std::path::PathBuf;
 
     use super::*;
     use crate::fmu::GLIBC;
-
-    /// The shipped FMUs (FMI 2.0 and 3.0): beside `$FLUTTER_HARVESTER_FMU` (as the other
-    /// FMU tests find them) or in target/fmu.
-    fn shipped() -> Vec<PathBuf> {
-        let dir = std::env::var_os("FLUTTER_HARVESTER_FMU")
-            .map(|p| PathBuf::from(p).parent().expect("an FMU path has a parent").to_path_buf())
-            .unwrap_or_else(|| crate::target_dir().join("fmu"));
-        let mut fmus: Vec<PathBuf> = flutter_harvester::variables::VARIANTS
-            .iter()
-            .flat_map(|v| {
-                [dir.join(format!("{}.fmu", v.model_name)), dir.join(format!("{}-fmi3.fmu", v.model_name))]
-            })
-            .collect();
-        fmus.push(dir.join(format!("{}.fmu", flutter_circuit::variables::MODEL_NAME)));
-        fmus
-    }
 
     #[test]
     fn glibc_versions_are_compared_as_numbers() {
@@ -124,7 +125,7 @@ mod tests {
     #[test]
     fn shipped_linux_libraries_need_at_most_glibc_2_17() {
         let mut failures = Vec::new();
-        for fmu in shipped() {
+        for fmu in shipped_fmus() {
             let file = std::fs::File::open(&fmu)
                 .unwrap_or_else(|e| panic!("{}: {e}: build the FMUs with `cargo xtask fmu`", fmu.display()));
             let mut zip = zip::ZipArchive::new(file).expect("an FMU is a zip archive");

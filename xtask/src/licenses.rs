@@ -1,7 +1,9 @@
 //! The FMU's `documentation/licenses/`: the license notices of every crate linked
 //! into the shared library, from `cargo metadata` (the flutter_harvester library's
-//! normal dependencies on this host, transitively), and of the Rust standard library
-//! (the toolchain's `COPYRIGHT-library.html`).
+//! normal dependencies on this host, transitively), of the Rust standard library
+//! (the toolchain's `COPYRIGHT-library.html`), and of the C runtime parts the zig
+//! linker adds for the platforms the archive holds ([`RUNTIMES`], texts from the
+//! pinned ziglang wheel's `lib/`).
 //!
 //! Each crate's notice is its own license files (`LICENSE*`, `LICENCE*`, `COPYING*`,
 //! `NOTICE*`, `UNLICENSE`, and the manifest's `license-file`); a crate that ships none
@@ -32,8 +34,114 @@ struct Linked {
     dir: PathBuf,
 }
 
-/// The notices of every crate linked into `package`'s library, and of the standard library.
-pub fn notices(package: &str) -> Result<Vec<Notice>, String> {
+/// Which libraries a C runtime part is linked into.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum LinkedInto {
+    /// The Linux libraries (x86_64-unknown-linux-gnu.2.17).
+    Linux,
+    /// The Windows libraries (x86_64-pc-windows-gnu).
+    Windows,
+    /// Both.
+    Both,
+}
+
+/// A license text in zig's `lib/` directory: a whole file, or a source file's leading
+/// `/* … */` comment (its license header).
+#[derive(Clone, Copy, Debug)]
+pub enum Text {
+    File(&'static str),
+    Header(&'static str),
+}
+
+/// A C runtime part zig links statically into an FMU library, besides the Rust crates.
+/// What zig links was read from its linker command (`zig cc -v`, or
+/// `ZIG_VERBOSE_LINK=1` under cargo-zigbuild; docs/platforms.md "License notices").
+#[derive(Debug)]
+pub struct Runtime {
+    /// The notice's file name in `documentation/licenses/`.
+    pub file: &'static str,
+    /// What it is, the first line of the notice.
+    pub what: &'static str,
+    pub linked: LinkedInto,
+    /// Its license texts under zig's `lib/`.
+    pub texts: &'static [Text],
+    /// Bytes only its code puts into a library (a message it can print): the test
+    /// finds them in every library it is linked into; `None` when it leaves no such
+    /// trace.
+    #[cfg_attr(not(test), allow(dead_code, reason = "read by the test"))]
+    pub marker: Option<&'static [u8]>,
+}
+
+/// The C runtime parts of the zig-linked FMU libraries.
+pub const RUNTIMES: [Runtime; 4] = [
+    Runtime {
+        file: "zig-compiler-rt.txt",
+        what: "Zig 0.15.2: compiler_rt (compiler runtime routines) and, on Windows, zigc (C library \
+               functions); linked by zig into every library",
+        linked: LinkedInto::Both,
+        texts: &[Text::File("../LICENSE")],
+        marker: None,
+    },
+    Runtime {
+        file: "llvm-libunwind.txt",
+        what: "LLVM libunwind (the unwinder of Rust panics), built by zig from lib/libunwind",
+        linked: LinkedInto::Both,
+        texts: &[Text::File("libunwind/LICENSE.TXT")],
+        marker: Some(b"libunwind: %s - %s"),
+    },
+    Runtime {
+        file: "glibc-libc_nonshared.txt",
+        what: "GNU C Library 2.17 stub linking: libc_nonshared.a (atexit, the stat wrappers, …), \
+               built by zig from lib/libc/glibc, LGPL-2.1-or-later with the linking exception of \
+               its sources",
+        linked: LinkedInto::Linux,
+        texts: &[Text::Header("libc/glibc/stdlib/atexit.c"), Text::File("libc/glibc/LICENSES")],
+        marker: None,
+    },
+    Runtime {
+        file: "mingw-w64.txt",
+        what: "mingw-w64 runtime (the DLL start-up code dllcrt2 and libmingw32), built by zig from \
+               lib/libc/mingw",
+        linked: LinkedInto::Windows,
+        texts: &[Text::File("libc/mingw/COPYING")],
+        marker: Some(b"Mingw-w64 runtime failure:"),
+    },
+];
+
+/// Zig's `lib/` directory (of the ziglang wheel in target/venv).
+fn zig_lib() -> Result<PathBuf, String> {
+    let python = crate::build_venv()?;
+    let out = run_output(
+        Command::new(python).args(["-c", "import os, ziglang; print(os.path.dirname(ziglang.__file__))"]),
+    )?;
+    Ok(PathBuf::from(out.trim()).join("lib"))
+}
+
+/// The notice of `runtime`: its description, then its texts.
+fn runtime_notice(runtime: &Runtime, lib: &Path) -> Result<String, String> {
+    let mut s = format!("{}\n", runtime.what);
+    for text in runtime.texts {
+        let (Text::File(rel) | Text::Header(rel)) = *text;
+        let path = lib.join(rel);
+        let body = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let body = match text {
+            Text::File(_) => body,
+            Text::Header(_) => body
+                .find("*/")
+                .filter(|_| body.trim_start().starts_with("/*"))
+                .map(|end| body[..end + 2].to_owned())
+                .ok_or_else(|| format!("{}: no leading license comment", path.display()))?,
+        };
+        let name = Path::new(rel).file_name().and_then(|n| n.to_str()).unwrap_or(rel);
+        s += &format!("\n==== {name} ====\n\n{body}\n");
+    }
+    Ok(s)
+}
+
+/// The notices of every crate linked into `package`'s library, of the standard
+/// library, and of the C runtime parts of its Windows library when `windows` (and of
+/// its Linux library: every archive holds one).
+pub fn notices(package: &str, windows: bool) -> Result<Vec<Notice>, String> {
     let sysroot = PathBuf::from(run_output(Command::new("rustc").args(["--print", "sysroot"]))?.trim());
     let docs = sysroot.join("share").join("doc").join("rust");
     let mut out = Vec::new();
@@ -47,6 +155,10 @@ pub fn notices(package: &str) -> Result<Vec<Notice>, String> {
     let text = std::fs::read(&std_notice)
         .map_err(|e| format!("{}: {e} (the Rust standard library's notices)", std_notice.display()))?;
     out.push(Notice { file: "rust-std.html".into(), text });
+    let lib = zig_lib()?;
+    for r in RUNTIMES.iter().filter(|r| r.linked != LinkedInto::Windows || windows) {
+        out.push(Notice { file: r.file.into(), text: runtime_notice(r, &lib)?.into_bytes() });
+    }
     Ok(out)
 }
 
@@ -169,4 +281,78 @@ fn spdx_ids(expr: &str) -> Vec<&str> {
     expr.split(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == '/')
         .filter(|t| !t.is_empty() && !["OR", "AND", "WITH"].contains(t))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Read;
+
+    use super::*;
+
+    /// Whether `needle` occurs in `data`.
+    fn contains(data: &[u8], needle: &[u8]) -> bool {
+        data.windows(needle.len()).any(|w| w == needle)
+    }
+
+    /// Every shipped FMU carries, in `documentation/licenses/`, the notice of each C
+    /// runtime part ([`RUNTIMES`]) linked into one of its libraries (by the platform
+    /// directories it holds); and each part that leaves a marker is found in every
+    /// library of the platforms it is listed for and in no other, so the table says
+    /// what is linked.
+    #[test]
+    fn shipped_archives_carry_the_notices_of_the_linked_c_runtime() {
+        let mut failures = Vec::new();
+        let mut windows_seen = false;
+        for fmu in crate::glibc::shipped_fmus() {
+            let file = std::fs::File::open(&fmu)
+                .unwrap_or_else(|e| panic!("{}: {e}: build the FMUs with `cargo xtask fmu`", fmu.display()));
+            let mut zip = zip::ZipArchive::new(file).expect("an FMU is a zip archive");
+            let names: Vec<String> =
+                zip.file_names().map(|n| n.expect("a readable entry name").into_owned()).collect();
+            let libraries: Vec<&String> = names
+                .iter()
+                .filter(|n| n.starts_with("binaries/") && (n.ends_with(".so") || n.ends_with(".dll")))
+                .collect();
+            for lib in &libraries {
+                let windows = lib.ends_with(".dll");
+                windows_seen |= windows;
+                let mut data = Vec::new();
+                zip.by_name(lib).expect("listed").read_to_end(&mut data).expect("readable");
+                for r in &RUNTIMES {
+                    let here = match r.linked {
+                        LinkedInto::Both => true,
+                        LinkedInto::Linux => !windows,
+                        LinkedInto::Windows => windows,
+                    };
+                    if let Some(marker) = r.marker
+                        && contains(&data, marker) != here
+                    {
+                        failures.push(format!(
+                            "{}!{lib}: {} is {}listed for it but its marker is {}found",
+                            fmu.display(),
+                            r.file,
+                            if here { "" } else { "not " },
+                            if here { "not " } else { "" }
+                        ));
+                    }
+                    if !here {
+                        continue;
+                    }
+                    let notice = format!("documentation/licenses/{}", r.file);
+                    let mut text = String::new();
+                    match zip.by_name(&notice) {
+                        Ok(mut f) => drop(f.read_to_string(&mut text)),
+                        Err(_) => {
+                            failures.push(format!("{}: no {notice} (linked into {lib})", fmu.display()))
+                        }
+                    }
+                    if !text.is_empty() && !(text.starts_with(r.what) && text.len() > r.what.len() + 500) {
+                        failures.push(format!("{}!{notice}: not the notice of {}", fmu.display(), r.file));
+                    }
+                }
+            }
+        }
+        assert!(windows_seen, "no Windows library in the shipped FMUs: build them with `cargo xtask fmu`");
+        assert!(failures.is_empty(), "{}", failures.join("\n"));
+    }
 }

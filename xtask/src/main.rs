@@ -8,6 +8,7 @@ use std::time::Instant;
 use clap::{Args, Parser, Subcommand};
 
 mod cross_check;
+mod exports;
 mod fmu;
 #[cfg(test)]
 mod glibc;
@@ -162,6 +163,7 @@ pub fn generated_files() -> Vec<(String, String)> {
     files.push((variables::DOCUMENTATION_PATH.to_owned(), variables::documentation_html()));
     use flutter_circuit::variables as circuit;
     files.push((circuit::MODEL_DESCRIPTION_PATH.to_owned(), circuit::model_description_xml()));
+    files.extend(exports::def_files());
     files
 }
 

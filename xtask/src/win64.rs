@@ -1,14 +1,16 @@
-//! The FMUs' win64 libraries (`binaries/win64/*.dll`, target x86_64-pc-windows-gnu,
-//! linked by zig through cargo-zigbuild like the linux64 ones) checked under Wine: the
-//! project's importer built for Windows (`fmi2-run.exe`, crates/host) loads each
-//! DLL and simulates, and every output equals the linux64 library's in the same
-//! run to [`RELATIVE`]. Wine is Debian's wine64, apt-installed as root when missing
-//! (as [`crate::libclang`] installs libclang-dev), with one DLL it lacks ([`shim`]).
+//! The FMUs' Windows libraries (`binaries/win64/*.dll` of the FMI 2.0 FMUs,
+//! `binaries/x86_64-windows/*.dll` of the FMI 3.0 ones; target x86_64-pc-windows-gnu,
+//! linked by zig through cargo-zigbuild like the Linux ones) checked under Wine: the
+//! project's importer built for Windows (`fmi-run.exe`, crates/host, FMI 2.0 or 3.0)
+//! loads each DLL and simulates, and every output equals the Linux library's in the
+//! same run to [`RELATIVE`]; the FMI 3.0 run equals the FMI 2.0 FMU's too. Wine is
+//! Debian's wine64, apt-installed as root when missing (as [`crate::libclang`]
+//! installs libclang-dev), with one DLL it lacks ([`shim`]).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use fmi2_host::run::{FixedStep, fixed_step};
+use fmi2_host::run::{FixedStep, Fmi, fixed_step};
 use fmi2_slave::description::Causality;
 
 use crate::{fmu, run_cmd, run_output, target_dir};
@@ -49,10 +51,14 @@ fn wine() -> Result<PathBuf, String> {
     if wine.exists() { Ok(wine) } else { Err(format!("wine64 installed but {WINE64} not found")) }
 }
 
-/// One run of the check: the FMU, its library's base name, GUID, time grid, the
-/// reals set before initialization and the outputs compared.
+/// One run of the check: the FMU and its FMI version, its library's base name, GUID
+/// (FMI 3.0: instantiationToken), time grid, the reals set before initialization, the
+/// outputs compared, and another FMU (FMI 2.0) whose Linux library's run must equal
+/// this one's too.
 struct Case {
     fmu: PathBuf,
+    fmi: Fmi,
+    same_as: Option<PathBuf>,
     identifier: &'static str,
     guid: String,
     grid: [f64; 3],
@@ -62,12 +68,13 @@ struct Case {
 
 /// The runs, short (a Wine start costs more than they do): the `fast` harvester FMU
 /// for 50 communication steps of 1 ms from its start values (the flutter grows from
-/// the initial deflection), and the circuit FMU for 500 steps of 0.1 ms charging its
-/// storage from a 4 µA source current.
+/// the initial deflection), its FMI 3.0 FMU for 200 steps of 1 ms (its scalar outputs,
+/// also against the FMI 2.0 FMU's Linux library on that grid), and the circuit FMU for
+/// 500 steps of 0.1 ms charging its storage from a 4 µA source current.
 fn cases() -> Vec<Case> {
     use flutter_harvester::variables as h;
     let fast = h::Variant::by_preset("fast").expect("the fast variant exists");
-    let harvester_outputs = h::VARIABLES
+    let harvester_outputs: Vec<(u32, &str)> = h::VARIABLES
         .iter()
         .filter(|v| v.causality() == h::Causality::Output)
         .map(|v| (v.vr, v.name))
@@ -84,14 +91,28 @@ fn cases() -> Vec<Case> {
     vec![
         Case {
             fmu: fmu::fmu_path_of(fast),
+            fmi: Fmi::V2,
+            same_as: None,
             identifier: fast.model_identifier,
             guid: fast.guid(),
             grid: [0.0, 0.05, 1e-3],
+            set: Vec::new(),
+            get: harvester_outputs.clone(),
+        },
+        Case {
+            fmu: fmu::fmi3_path_of(fast),
+            fmi: Fmi::V3,
+            same_as: Some(fmu::fmu_path_of(fast)),
+            identifier: fast.model_identifier,
+            guid: fast.guid(),
+            grid: [0.0, 0.2, 1e-3],
             set: Vec::new(),
             get: harvester_outputs,
         },
         Case {
             fmu: fmu::circuit_fmu_path(),
+            fmi: Fmi::V2,
+            same_as: None,
             identifier: c::MODEL_IDENTIFIER,
             guid: c::guid(),
             grid: [0.0, 0.05, 1e-4],
@@ -105,7 +126,7 @@ fn cases() -> Vec<Case> {
 const SHIM: &str = "xtask/wine/bcryptprimitives.c";
 
 /// Builds `dll` from [`SHIM`] with zig cc (the venv's, as for the libraries) unless it
-/// is newer than the source. Beside `fmi2-run.exe`, it is found before any system
+/// is newer than the source. Beside `fmi-run.exe`, it is found before any system
 /// DLL: Rust's std (the importer's and the FMU DLL's) imports `ProcessPrng` from
 /// bcryptprimitives.dll, which Windows 10 and later have and Debian 12's Wine 8.0
 /// does not; this one draws from RtlGenRandom, which Wine has.
@@ -131,36 +152,55 @@ fn windows_path(p: &Path) -> String {
     format!("Z:{}", p.display()).replace('/', "\\")
 }
 
+/// The binaries directories of `fmi`'s archives: Linux, Windows.
+fn dirs(fmi: Fmi) -> (&'static str, &'static str) {
+    let d = match fmi {
+        Fmi::V2 => fmu::FMI2_DIRS,
+        Fmi::V3 => fmu::FMI3_DIRS,
+    };
+    (d.linux, d.windows)
+}
+
 /// The check (a step of `cargo xtask test`, after [`fmu::build`]).
 pub fn check() -> Result<(), String> {
     let wine = wine()?;
     fmu::zigbuild(
-        "the importer for win64 (fmi2-run.exe)",
-        &["build", "--release", "--target", WINDOWS_TARGET, "--package", "fmi2_host", "--bin", "fmi2-run"],
+        "the importer for win64 (fmi-run.exe)",
+        &["build", "--release", "--target", WINDOWS_TARGET, "--package", "fmi2_host", "--bin", "fmi-run"],
     )?;
-    let exe = target_dir().join(WINDOWS_TARGET).join("release").join("fmi2-run.exe");
+    let exe = target_dir().join(WINDOWS_TARGET).join("release").join("fmi-run.exe");
     shim(&exe.with_file_name("bcryptprimitives.dll"))?;
     let prefix = target_dir().join("wine");
+    let unpack = |fmu: &Path| {
+        let name = fmu.file_stem().expect("an FMU file name").to_string_lossy().into_owned();
+        fmu::unpack_into(fmu, target_dir().join("fmu").join(format!("unpacked-win64-{name}")))
+            .map(|d| (name, d))
+    };
     for case in cases() {
-        let name = case.fmu.file_stem().expect("an FMU file name").to_string_lossy().into_owned();
-        let dir =
-            fmu::unpack_into(&case.fmu, target_dir().join("fmu").join(format!("unpacked-win64-{name}")))?;
-        let so = dir.join("binaries").join("linux64").join(format!("{}.so", case.identifier));
-        let dll = dir.join("binaries").join("win64").join(format!("{}.dll", case.identifier));
+        let (name, dir) = unpack(&case.fmu)?;
+        let (linux_dir, windows_dir) = dirs(case.fmi);
+        let so = dir.join("binaries").join(linux_dir).join(format!("{}.so", case.identifier));
+        let dll = dir.join("binaries").join(windows_dir).join(format!("{}.dll", case.identifier));
         let [start, stop, step] = case.grid;
         let get: Vec<u32> = case.get.iter().map(|g| g.0).collect();
-        let linux = fixed_step(&FixedStep {
-            library: &so,
-            guid: &case.guid,
-            start,
-            stop,
-            step,
-            set: &case.set,
-            get: &get,
-        })?;
+        let run = |library: &Path, fmi: Fmi| {
+            fixed_step(&FixedStep {
+                library,
+                fmi,
+                guid: &case.guid,
+                start,
+                stop,
+                step,
+                set: &case.set,
+                get: &get,
+            })
+        };
+        let linux = run(&so, case.fmi)?;
+        let version = if case.fmi == Fmi::V3 { "3" } else { "2" };
         let mut cmd = Command::new(&wine);
         cmd.env("WINEPREFIX", &prefix).env("WINEDEBUG", "-all").arg(&exe).arg(windows_path(&dll));
         cmd.args([case.guid.clone(), start.to_string(), stop.to_string(), step.to_string()]);
+        cmd.args(["--fmi", version]);
         for (vr, x) in &case.set {
             cmd.arg("--set").arg(format!("{vr}={x:e}"));
         }
@@ -174,6 +214,14 @@ pub fn check() -> Result<(), String> {
             })
             .collect::<Result<_, _>>()?;
         compare(&name, &case.get, &linux, &windows)?;
+        if let Some(other) = &case.same_as {
+            let (other_name, other_dir) = unpack(other)?;
+            let other_so =
+                other_dir.join("binaries").join(dirs(Fmi::V2).0).join(format!("{}.so", case.identifier));
+            eprintln!("==> {name} against {other_name} (FMI 2.0, {})", other_so.display());
+            let fmi2 = run(&other_so, Fmi::V2)?;
+            compare(&format!("{name} (win64) vs {other_name}"), &case.get, &fmi2, &windows)?;
+        }
     }
     Ok(())
 }

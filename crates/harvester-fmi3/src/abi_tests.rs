@@ -9,8 +9,8 @@ use std::ptr::{null, null_mut};
 use fmi_sys::fmi3 as sys;
 use fmi3_slave::types::*;
 
-use flutter_harvester::fmi2_exports as f2;
 use flutter_harvester::variables::{self, Causality, Variant, vr};
+use flutter_harvester_fmi2::fmi2_exports as f2;
 
 use crate::fmi3_exports::*;
 

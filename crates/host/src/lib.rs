@@ -5,9 +5,12 @@
 //!   functions in safe methods;
 //! - [`logger`]: the importer's logger, a C variadic function (`logger.c`) feeding a
 //!   Rust sink;
-//! - [`run`]: a fixed-step run with constant inputs (the `fmi2-run` binary).
+//! - [`import3`]: the FMI 3.0 co-simulation functions of a fixed-step run;
+//! - [`run`]: a fixed-step run with constant inputs, FMI 2.0 or 3.0 (the `fmi-run`
+//!   binary).
 
 pub mod import;
+pub mod import3;
 pub mod logger;
 pub mod run;
 

@@ -18,7 +18,8 @@ use fmi2_slave::types::*;
 /// One log line from the FMU: status, category, message.
 pub type LogLine = (fmi2Status, String, String);
 
-type SinkFn =
+/// The sink's callback: environment, status, category, message.
+pub type SinkFn =
     unsafe extern "C" fn(env: *mut c_void, status: c_uint, category: *const c_char, message: *const c_char);
 
 unsafe extern "C" {
@@ -75,6 +76,13 @@ impl LogSink {
             stepFinished: None,
             componentEnvironment: self as *const Self as *mut c_void,
         }
+    }
+
+    /// The environment and logger to pass to fmi3InstantiateCoSimulation: this sink and
+    /// its own callback, which has the signature of FMI 3.0's non-variadic
+    /// `fmi3LogMessageCallback` (FMI 3.0 §2.3.1). `self` must outlive the instance.
+    pub fn fmi3_logger(&self) -> (*mut c_void, SinkFn) {
+        (self as *const Self as *mut c_void, self.sink)
     }
 
     /// The lines so far, drained.

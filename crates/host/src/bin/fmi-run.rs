@@ -1,16 +1,18 @@
-//! `fmi2-run LIBRARY GUID START STOP STEP [--set VR=VALUE]... --get VR[,VR]...`: a
-//! fixed-step co-simulation of an FMU's shared library ([`fmi2_host::run`]), its rows
-//! printed as CSV (shortest round-trip floats). Built for x86_64-pc-windows-gnu and
-//! run under Wine by `cargo xtask test`.
+//! `fmi-run LIBRARY GUID START STOP STEP [--fmi 2|3] [--set VR=VALUE]... --get VR[,VR]...`:
+//! a fixed-step co-simulation of an FMU's shared library through its FMI 2.0 (the
+//! default) or FMI 3.0 functions ([`fmi2_host::run`]; GUID is the FMI 3.0
+//! instantiationToken with `--fmi 3`), its rows printed as CSV (shortest round-trip
+//! floats). Built for x86_64-pc-windows-gnu and run under Wine by `cargo xtask test`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use fmi2_host::run::{FixedStep, fixed_step};
+use fmi2_host::run::{FixedStep, Fmi, fixed_step};
 
 /// The parsed command line.
 struct Args {
     library: PathBuf,
+    fmi: Fmi,
     guid: String,
     grid: [f64; 3],
     set: Vec<(u32, f64)>,
@@ -18,11 +20,12 @@ struct Args {
 }
 
 fn parse(args: &[String]) -> Result<Args, String> {
-    let usage = "usage: fmi2-run LIBRARY GUID START STOP STEP [--set VR=VALUE]... --get VR[,VR]...";
+    let usage =
+        "usage: fmi-run LIBRARY GUID START STOP STEP [--fmi 2|3] [--set VR=VALUE]... --get VR[,VR]...";
     let [library, guid, start, stop, step, rest @ ..] = args else { return Err(usage.into()) };
     let num = |s: &str| s.parse::<f64>().map_err(|_| format!("not a number: {s}"));
     let vr = |s: &str| s.parse::<u32>().map_err(|_| format!("not a value reference: {s}"));
-    let (mut set, mut get) = (Vec::new(), Vec::new());
+    let (mut set, mut get, mut fmi) = (Vec::new(), Vec::new(), Fmi::V2);
     let mut it = rest.iter();
     while let Some(flag) = it.next() {
         let value = it.next().ok_or(usage)?;
@@ -30,6 +33,13 @@ fn parse(args: &[String]) -> Result<Args, String> {
             "--set" => {
                 let (r, x) = value.split_once('=').ok_or(usage)?;
                 set.push((vr(r)?, num(x)?));
+            }
+            "--fmi" => {
+                fmi = match value.as_str() {
+                    "2" => Fmi::V2,
+                    "3" => Fmi::V3,
+                    _ => return Err(usage.into()),
+                }
             }
             "--get" => {
                 for r in value.split(',') {
@@ -41,6 +51,7 @@ fn parse(args: &[String]) -> Result<Args, String> {
     }
     Ok(Args {
         library: PathBuf::from(library),
+        fmi,
         guid: guid.clone(),
         grid: [num(start)?, num(stop)?, num(step)?],
         set,
@@ -54,6 +65,7 @@ fn main() -> ExitCode {
         let [start, stop, step] = a.grid;
         fixed_step(&FixedStep {
             library: &a.library,
+            fmi: a.fmi,
             guid: &a.guid,
             start,
             stop,
@@ -70,7 +82,7 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Err(e) => {
-            eprintln!("fmi2-run: {e}");
+            eprintln!("fmi-run: {e}");
             ExitCode::FAILURE
         }
     }

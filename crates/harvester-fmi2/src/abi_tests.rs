@@ -16,8 +16,8 @@ use fmi2_slave::states::Func;
 use fmi2_slave::types::*;
 
 use crate::fmi2_exports::*;
-use crate::model::{ActivePhysics, Inputs, Model, ModelError, Physics, Snapshot};
-use crate::variables::{self, vr};
+use flutter_harvester::model::{ActivePhysics, Inputs, Model, ModelError, Physics, Snapshot};
+use flutter_harvester::variables::{self, vr};
 use flutter_physics::config::HarvesterConfig;
 
 /// Every export has exactly the type of the fmi-sys (bindgen from the FMI headers)
