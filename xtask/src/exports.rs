@@ -7,7 +7,7 @@
 //!   `cargo xtask codegen` from the lists below), which the thin cdylib crates' build
 //!   scripts pass to the linker. rustc writes such a file itself (`list.def`), but
 //!   cargo-zigbuild 0.24 drops it from the link line, and without one the MinGW linker
-//!   exports every symbol (about 9000, most of them mangled Rust names).
+//!   exports every symbol (4516 in the FMI 2.0 DLL, most of them mangled Rust names).
 //! - Linux: the version scripts `fmu-build/exports*.map` (`fmi2*`, `fmi3*`).
 //!
 //! The test reads the ELF dynamic symbol table's defined global symbols of each `.so`

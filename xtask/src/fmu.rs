@@ -3,7 +3,7 @@
 //! ([`LINUX_TARGET`], [`GLIBC`]) and for win64 ([`crate::win64`]), packaged as one FMU
 //! per preset
 //! ([`variables::VARIANTS`]): target/fmu/FlutterHarvester.fmu (the paper's start
-//! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit`)
+//! values), FlutterHarvester_fast.fmu, …; and the circuit FMU (`flutter_circuit_fmi2`)
 //! beside them, target/fmu/FlutterCircuit.fmu; with each, its FMI Cross-Check files
 //! ([`crate::cross_check`]) in target/fmu/cross-check/. The commands that only
 //! simulate here build the linux64 library alone ([`Platforms::Linux64`]), so after
@@ -202,7 +202,7 @@ pub fn circuit_fmu_path() -> PathBuf {
     target_dir().join("fmu").join(format!("{}.fmu", flutter_circuit::variables::MODEL_NAME))
 }
 
-/// Packages the circuit FMU (`flutter_circuit`, built by [`build`]): its model
+/// Packages the circuit FMU (`flutter_circuit_fmi2`, built by [`build`]): its model
 /// description, its library and the license notices of what it links.
 fn circuit(windows: Option<PathBuf>) -> Result<(), String> {
     use flutter_circuit::variables as circuit;
