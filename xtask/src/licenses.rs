@@ -341,7 +341,11 @@ mod tests {
                     let notice = format!("documentation/licenses/{}", r.file);
                     let mut text = String::new();
                     match zip.by_name(&notice) {
-                        Ok(mut f) => drop(f.read_to_string(&mut text)),
+                        Ok(mut f) => {
+                            if f.read_to_string(&mut text).is_err() {
+                                failures.push(format!("{}!{notice}: not UTF-8 text", fmu.display()));
+                            }
+                        }
                         Err(_) => {
                             failures.push(format!("{}: no {notice} (linked into {lib})", fmu.display()))
                         }
