@@ -350,7 +350,8 @@ mod tests {
                             failures.push(format!("{}: no {notice} (linked into {lib})", fmu.display()))
                         }
                     }
-                    if !text.is_empty() && !(text.starts_with(r.what) && text.len() > r.what.len() + 500) {
+                    let is_notice = text.starts_with(r.what) && text.len() > r.what.len() + 500;
+                    if !text.is_empty() && !is_notice {
                         failures.push(format!("{}!{notice}: not the notice of {}", fmu.display(), r.file));
                     }
                 }
