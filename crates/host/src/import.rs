@@ -33,28 +33,8 @@ use crate::logger::LogSink;
 
 type Vr = fmi2ValueReference;
 
-macro_rules! api {
-    ($($field:ident: $sym:literal fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        struct Api {
-            $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
-        }
-        impl Api {
-            fn load(lib: &Library) -> Result<Self, String> {
-                Ok(Self {
-                    $($field: {
-                        // SAFETY: the symbol is the fmi2 function of that name, whose
-                        // FMI 2.0 header signature is the field's type.
-                        let s = unsafe { lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($sym) }
-                            .map_err(|e| format!("symbol {}: {e}", String::from_utf8_lossy($sym)))?;
-                        *s
-                    },)*
-                })
-            }
-        }
-    };
-}
-
-api! {
+fn_table! {
+    Api,
     get_types_platform: b"fmi2GetTypesPlatform" fn() -> *const c_char;
     get_version: b"fmi2GetVersion" fn() -> *const c_char;
     set_debug_logging: b"fmi2SetDebugLogging" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> fmi2Status;

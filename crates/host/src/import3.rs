@@ -18,28 +18,8 @@ use crate::logger::LogSink;
 
 type Vr = fmi3ValueReference;
 
-macro_rules! api3 {
-    ($($field:ident: $sym:literal fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
-        struct Api3 {
-            $($field: unsafe extern "C" fn($($arg),*) $(-> $ret)?,)*
-        }
-        impl Api3 {
-            fn load(lib: &Library) -> Result<Self, String> {
-                Ok(Self {
-                    $($field: {
-                        // SAFETY: the symbol is the fmi3 function of that name, whose
-                        // FMI 3.0 header signature is the field's type.
-                        let s = unsafe { lib.get::<unsafe extern "C" fn($($arg),*) $(-> $ret)?>($sym) }
-                            .map_err(|e| format!("symbol {}: {e}", String::from_utf8_lossy($sym)))?;
-                        *s
-                    },)*
-                })
-            }
-        }
-    };
-}
-
-api3! {
+fn_table! {
+    Api3,
     get_version: b"fmi3GetVersion" fn() -> *const c_char;
     instantiate: b"fmi3InstantiateCoSimulation" fn(
         fmi3String, fmi3String, fmi3String, fmi3Boolean, fmi3Boolean, fmi3Boolean, fmi3Boolean,
