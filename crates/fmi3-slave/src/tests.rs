@@ -246,7 +246,7 @@ fn get_float64_serializes_arrays_in_place_and_counts_their_values() {
     assert_eq!(x, [0.5, 0.5, 1.0, 1.5, 0.5]);
     // nValues = nValueReferences is wrong with an array among them.
     assert_eq!(unsafe { f::get_float64::<Toy>(c, vrs.as_ptr(), 3, x.as_mut_ptr(), 3) }, FMI3_ERROR);
-    assert!(log.last().unwrap().2.contains("have 5 values"), "{}", log.last().unwrap().2);
+    assert!(log.last().unwrap().2.contains("hold 5 value(s) in all"), "{}", log.last().unwrap().2);
     assert_eq!(unsafe { f::reset::<Toy>(c) }, FMI3_OK);
     // An array is no settable scalar.
     let (a, v) = ([TOY_ARRAY], [1.0, 2.0, 3.0]);
