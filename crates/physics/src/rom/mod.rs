@@ -262,6 +262,24 @@ impl Reduced {
 
     /// The tables at U, linear between the nodes, the end nodes' outside.
     fn row_of(data: &RomData, u: f64) -> Row {
+        let mut row = Row {
+            flow_speed: f64::NAN,
+            growth: Vec::new(),
+            omega_sq: Vec::new(),
+            mass: 0.0,
+            reference_frequency: 0.0,
+            top: 0.0,
+            tip: [0.0; 2],
+            lift: [0.0; 2],
+            shape: Vec::new(),
+        };
+        Self::fill_row(data, u, &mut row);
+        row
+    }
+
+    /// [`Self::row_of`] into an existing row, reusing its buffers: a wind record
+    /// changes U at every communication step.
+    fn fill_row(data: &RomData, u: f64, row: &mut Row) {
         let n = &data.nodes;
         let j = n.partition_point(|s| s.flow_speed <= u);
         let (a, b, w) = if j == 0 {
@@ -272,17 +290,18 @@ impl Reduced {
             (&n[j - 1], &n[j], (u - n[j - 1].flow_speed) / (n[j].flow_speed - n[j - 1].flow_speed))
         };
         let l2 = |p: [f64; 2], q: [f64; 2]| [lerp(p[0], q[0], w), lerp(p[1], q[1], w)];
-        Row {
-            flow_speed: u,
-            growth: a.growth.iter().zip(&b.growth).map(|(p, q)| lerp(*p, *q, w)).collect(),
-            omega_sq: a.frequency.iter().zip(&b.frequency).map(|(p, q)| lerp(p * p, q * q, w)).collect(),
-            mass: lerp(a.modal_mass, b.modal_mass, w),
-            reference_frequency: lerp(a.reference_frequency, b.reference_frequency, w),
-            top: lerp(a.amplitude_range[1], b.amplitude_range[1], w),
-            tip: l2(a.tip, b.tip),
-            lift: l2(a.lift, b.lift),
-            shape: a.shape.iter().zip(&b.shape).map(|(p, q)| l2(*p, *q)).collect(),
-        }
+        row.flow_speed = u;
+        row.growth.clear();
+        row.growth.extend(a.growth.iter().zip(&b.growth).map(|(p, q)| lerp(*p, *q, w)));
+        row.omega_sq.clear();
+        row.omega_sq.extend(a.frequency.iter().zip(&b.frequency).map(|(p, q)| lerp(p * p, q * q, w)));
+        row.mass = lerp(a.modal_mass, b.modal_mass, w);
+        row.reference_frequency = lerp(a.reference_frequency, b.reference_frequency, w);
+        row.top = lerp(a.amplitude_range[1], b.amplitude_range[1], w);
+        row.tip = l2(a.tip, b.tip);
+        row.lift = l2(a.lift, b.lift);
+        row.shape.clear();
+        row.shape.extend(a.shape.iter().zip(&b.shape).map(|(p, q)| l2(*p, *q)));
     }
 
     /// σ and ω² at amplitude `amp` (linear between the amplitude nodes; straight
@@ -308,7 +327,7 @@ impl Reduced {
     /// model leaves the range it was identified over.
     pub fn step(&mut self, u: f64, circuit: &Circuit, h: f64) -> Result<Option<String>, String> {
         if u != self.row.flow_speed {
-            self.row = Self::row_of(&self.data, u);
+            Self::fill_row(&self.data, u, &mut self.row);
         }
         let s = self.state;
         let v_terminal = match circuit {
