@@ -33,10 +33,12 @@ fn bench(c: &mut Criterion) {
         s.exit_initialization_mode().unwrap();
         // the master's clock, advanced as the FMU advances its own (t + h)
         let mut t = 0.0;
+        // value references resolved once, as a master does from the modelDescription
+        let flow_speed = [vr("flow_speed")];
         let outputs = [vr("tip_displacement"), vr("voltage"), vr("power")];
         let mut values = [0.0; 3];
         let mut step = |s: &mut fmi2_host::Slave<'_>| {
-            s.set_real(&[vr("flow_speed")], &[17.0]).unwrap();
+            s.set_real(&flow_speed, &[17.0]).unwrap();
             assert_eq!(s.do_step_raw(t, H, true), FMI2_OK);
             s.get_real(&outputs, &mut values).unwrap();
             t += H;

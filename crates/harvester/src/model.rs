@@ -756,17 +756,20 @@ impl<P: Physics> Model<P> {
     }
 
     fn check_range(v: &Variable, x: f64) -> Result<(), ModelError> {
-        let unit = v.unit.map(|u| format!(" {u}")).unwrap_or_default();
+        // formatted only for a message: set_real calls this at every communication step
+        let unit = || v.unit.map(|u| format!(" {u}")).unwrap_or_default();
         if !x.is_finite() {
             return Err(ModelError::Invalid(format!("`{}` = {x}: not a finite number", v.name)));
         }
         if let Some(min) = v.min.filter(|m| x < *m) {
+            let unit = unit();
             return Err(ModelError::Invalid(format!(
                 "`{}` = {x}{unit} is below its minimum {min}{unit}",
                 v.name
             )));
         }
         if let Some(max) = v.max.filter(|m| x > *m) {
+            let unit = unit();
             return Err(ModelError::Invalid(format!(
                 "`{}` = {x}{unit} is above its maximum {max}{unit}",
                 v.name
@@ -837,17 +840,14 @@ impl<P: Physics> Model<P> {
     /// 0 (not computed: the caller reads another output).
     fn outputs_with(&mut self, window: bool) -> Result<Outputs, ModelError> {
         let inputs = self.inputs;
-        let s = match self.snapshot {
-            Some(s) => s,
-            None => {
-                let probe = self.params.probe_position;
-                let s = self.ensure_physics()?.snapshot(&inputs, probe);
-                self.snapshot = Some(s);
-                s
-            }
-        };
+        if self.snapshot.is_none() {
+            let probe = self.params.probe_position;
+            let s = self.ensure_physics()?.snapshot(&inputs, probe);
+            self.snapshot = Some(s);
+        }
         let w = if window { self.stats.window() } else { WindowStatistics::default() };
-        Ok(Outputs::of(&s, self.stats.energy, w, self.source_current, self.params.config.circuit.external))
+        let s = self.snapshot.as_ref().expect("set above");
+        Ok(Outputs::of(s, self.stats.energy, w, self.source_current, self.params.config.circuit.external))
     }
 
     /// fmi2GetReal for one value reference.
@@ -1072,20 +1072,21 @@ impl<P: Physics> Model<P> {
             }
             // Every output must be a finite number, also those the model derives
             // (power, energy, statistics): never NaN or ±∞ to the importer. The
-            // instantaneous outputs are checked before they enter the statistics (the
-            // window monitors take finite samples only), the derived ones after.
+            // samples the window monitors take are checked before they enter them
+            // (bounded, so finite), every output after; a failed step's statistics
+            // are undone with it (`Model::substeps`).
             let s = physics.snapshot(&inputs, probe);
             // The window statistics stay finite while the samples are bounded
             // (`SAMPLE_BOUND`): they are derived only when read.
             let outputs = |st: &Statistics| {
                 Outputs::of(&s, st.energy, WindowStatistics::default(), s.source_current, norton)
             };
-            let mut finite = outputs(&self.stats).all_finite();
+            let mut finite = Statistics::bounded(&s);
             if finite {
                 self.stats.update(end, dt, &s, norton);
                 finite = outputs(&self.stats).all_finite();
             }
-            if !finite || !Statistics::bounded(&s) {
+            if !finite {
                 let mut bad = outputs(&self.stats).non_finite();
                 if bad.is_empty() {
                     bad = WINDOW_OUTPUTS.to_vec();

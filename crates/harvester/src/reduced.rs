@@ -27,7 +27,11 @@ use flutter_physics::piezo::circuit::Circuit;
 use flutter_physics::piezo::patch::Patch;
 use flutter_physics::rom::{self, Reduced, RomState};
 
-use crate::model::{Inputs, ModelError, Note, Snapshot, beam_shape};
+use crate::model::{BEAM_SHAPE_STATIONS, Inputs, ModelError, Note, Snapshot};
+
+// `Reduced::shape` is `beam_shape` itself: the same count of stations at
+// L·i/(count − 1), the last the tip (this module's test checks it bit for bit).
+const _: () = assert!(BEAM_SHAPE_STATIONS == flutter_physics::rom::record::SHAPE_STATIONS);
 
 /// Tag of the reduced model's state inside the FMU state blob.
 pub(crate) const STATE_TAG: &[u8; 8] = b"HROM0001";
@@ -108,12 +112,11 @@ impl ReducedHarvester {
     /// The outputs (see the module docs for the probe, the shape and the strain).
     pub fn snapshot(&self, inputs: &Inputs, probe: Option<f64>) -> Snapshot {
         let s = self.rom.snapshot(&self.circuit(inputs));
-        let length = self.config.beam.length;
-        let w = |station: Option<f64>| station.map_or(s.tip_displacement, |x| self.rom.displacement_at(x));
         Snapshot {
             tip_displacement: s.tip_displacement,
-            probe_displacement: w(probe),
-            beam_shape: beam_shape(length, w),
+            probe_displacement: probe.map_or(s.tip_displacement, |x| self.rom.displacement_at(x)),
+            // the reduced model's stations are `beam_shape`'s (the assertion above)
+            beam_shape: self.rom.shape(),
             tip_velocity: s.tip_velocity,
             voltage: s.circuit.voltage,
             current: s.circuit.current,
@@ -173,6 +176,34 @@ impl ReducedHarvester {
 mod tests {
     use super::*;
     use flutter_physics::coupled::harvester::Harvester;
+
+    /// `beam_shape` is the probe at each of its stations and the tip at the last, bit
+    /// for bit (the FMU's contract, `model::beam_shape_station`), also after the flow
+    /// speed changed the tables (the shape's gains are kept per speed).
+    #[test]
+    fn beam_shape_is_the_probe_at_its_stations_bit_for_bit() {
+        let cfg = flutter_physics::presets::preset("reduced").unwrap();
+        let mut h = ReducedHarvester::new(&cfg).unwrap();
+        let mut inputs = Inputs::from_config(&cfg);
+        for (k, u) in [17.0, 17.0, 15.3, 19.1].into_iter().enumerate() {
+            inputs.flow_speed = u;
+            for _ in 0..50 {
+                h.step(&inputs, 1e-3).unwrap();
+            }
+            let s = h.snapshot(&inputs, None);
+            assert_eq!(s.beam_shape[BEAM_SHAPE_STATIONS - 1].to_bits(), s.tip_displacement.to_bits());
+            for i in 0..BEAM_SHAPE_STATIONS - 1 {
+                let x = crate::model::beam_shape_station(cfg.beam.length, i);
+                let probe = h.snapshot(&inputs, Some(x)).probe_displacement;
+                assert_eq!(
+                    s.beam_shape[i].to_bits(),
+                    probe.to_bits(),
+                    "station {i} at {u} m/s (step block {k})"
+                );
+            }
+            assert!(s.tip_displacement != 0.0 && s.beam_shape[0] == 0.0);
+        }
+    }
 
     /// The reduced `piezo_strain_max` formula on the full model's own shape: the paper
     /// beam in vacuum, statically deflected by a tip load (`initial.tip_deflection` =

@@ -155,8 +155,17 @@ impl Diode {
 }
 
 /// `exp(x)`, with 0 for `x` < [`REVERSE_EXPONENT_CUTOFF`] (see there why).
+///
+/// `exp` is evaluated at `max(x, cutoff)`, never below the cutoff: the optimiser
+/// computes both arms of the select (`exp` has no side effects for it), and with the
+/// argument selected as `x` in the kept arm it folds that back into `exp(x)`, so both
+/// `if x < cutoff { 0 } else { x.exp() }` and that form still called `exp(−1024)` in
+/// the release build (seen in gdb). `max` is not `x` for a NaN `x` (it returns the
+/// cutoff), which keeps the fold from applying; a NaN junction voltage still gives a
+/// NaN current through its `u/R_p` term.
 fn junction_exp(x: f64) -> f64 {
-    if x < REVERSE_EXPONENT_CUTOFF { 0.0 } else { x.exp() }
+    let e = x.max(REVERSE_EXPONENT_CUTOFF).exp();
+    if x < REVERSE_EXPONENT_CUTOFF { 0.0 } else { e }
 }
 
 /// Below this `u/(n V_T)` the junction's exponential `e^x` is taken as 0: a junction

@@ -58,6 +58,7 @@ use serde::{Deserialize, Serialize};
 use crate::HarvesterConfig;
 use crate::piezo::circuit::{Circuit, CircuitOutputs, parallel_conductance, relaxation_over_step};
 use crate::piezo::rectifier::{Rectifier, RectifierState};
+use crate::rom::record::SHAPE_STATIONS;
 
 /// One identified flow speed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -213,6 +214,10 @@ pub struct Reduced {
     length: f64,
     state: RomState,
     row: Row,
+    /// [`Reduced::station_gains`] at the stations L·i/20 of [`Reduced::shape`], for
+    /// the current row (refilled when the row is): the FMU reads the shape after
+    /// every step.
+    shape_gains: [[f64; 2]; SHAPE_STATIONS],
 }
 
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
@@ -285,7 +290,16 @@ impl Reduced {
         let load_on = Self::rectifier_of(config).load.switch(false, v_st);
         let state =
             RomState { x: x0, circuit: RectifierState { v: 0.0, v_st, load_on }, ..Default::default() };
-        Ok(Self { data, c_s, length: config.beam.length, state, row })
+        let mut rom = Self {
+            data,
+            c_s,
+            length: config.beam.length,
+            state,
+            row,
+            shape_gains: [[0.0; 2]; SHAPE_STATIONS],
+        };
+        rom.fill_shape_gains();
+        Ok(rom)
     }
 
     /// The data.
@@ -389,6 +403,7 @@ impl Reduced {
     ) -> Result<Option<String>, String> {
         if u != self.row.flow_speed {
             Self::fill_row(&self.data, u, &mut self.row);
+            self.fill_shape_gains();
         }
         let s = self.state;
         let v_terminal = match circuit {
@@ -467,10 +482,34 @@ impl Reduced {
         [lerp(a[0], b[0], w), lerp(a[1], b[1], w)]
     }
 
+    /// The station L·i/20 of [`Reduced::shape`] element `i` (the last one L itself).
+    pub fn shape_station(&self, i: usize) -> f64 {
+        self.length * (i as f64 / (SHAPE_STATIONS - 1) as f64)
+    }
+
+    /// The gains of [`Reduced::displacement_at`] at station `s` (the tip's at the tip).
+    fn gains_at(&self, s: f64) -> [f64; 2] {
+        if s >= self.length { self.row.tip } else { self.station_gains(s) }
+    }
+
+    fn fill_shape_gains(&mut self) {
+        self.shape_gains = std::array::from_fn(|i| self.gains_at(self.shape_station(i)));
+    }
+
+    /// The displacement of the gains `g` in the current state.
+    fn displacement_of(&self, g: [f64; 2]) -> f64 {
+        g[0] * self.state.x + g[1] * self.state.x_dot / self.row.reference_frequency
+    }
+
     /// The transverse displacement at station `s` \[m\] (the tip's gains at the tip).
     pub fn displacement_at(&self, s: f64) -> f64 {
-        let g = if s >= self.length { self.row.tip } else { self.station_gains(s) };
-        g[0] * self.state.x + g[1] * self.state.x_dot / self.row.reference_frequency
+        self.displacement_of(self.gains_at(s))
+    }
+
+    /// [`Reduced::displacement_at`] at the stations [`Reduced::shape_station`]`(i)`,
+    /// root to tip, bit for bit, from gains kept for the current flow speed.
+    pub fn shape(&self) -> [f64; SHAPE_STATIONS] {
+        self.shape_gains.map(|g| self.displacement_of(g))
     }
 
     /// The outputs with the circuit `circuit`.
