@@ -154,6 +154,22 @@ fn newton(model: &BeamModel, q: &mut [f64], g: &[f64], s: &StaticSettings) -> Re
     Err(StaticFailure::NotConverged { iterations: s.max_iterations, load: gn })
 }
 
+/// One Newton step at the load `g` whatever the residual: q ← q − K(q)⁻¹ (F(q) − g).
+fn newton_step(model: &BeamModel, q: &mut [f64], g: &[f64]) -> Result<(), StaticFailure> {
+    let mut k = model.new_matrix();
+    let mut r = vec![0.0; q.len()];
+    model.add_elastic_force_tangent(q, &mut r, Some((1.0, &mut k)));
+    for (ri, gi) in r.iter_mut().zip(g) {
+        *ri -= gi;
+    }
+    k.factor().map_err(StaticFailure::Singular)?;
+    k.solve_in_place(&mut r);
+    for (qi, d) in q.iter_mut().zip(&r) {
+        *qi -= d;
+    }
+    if q.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(StaticFailure::NonFiniteResidual) }
+}
+
 /// Equilibrium under `g1`, following the load from `g0` (under which `q0` is in
 /// equilibrium).
 pub fn solve_from(
@@ -236,8 +252,17 @@ pub fn deflect_point_to(
     let mut q = model.reference();
     let mut p = (z_target - z0) / dzdp;
     for it in 1..=50 {
-        let sol = solve_from(model, &q, &scaled(p_prev), &scaled(p), s)?;
-        let z = model.position(&sol.q, x)[1];
+        let mut sol = solve_from(model, &q, &scaled(p_prev), &scaled(p), s)?;
+        let mut z = model.position(&sol.q, x)[1];
+        if z == z_prev {
+            // The change of P was inside the solve's convergence test (the residual
+            // tolerance and the round-off floor `force_floor`), so it kept the shape:
+            // a soft joint (`beam.hinge`) moves z far per newton of residual. One
+            // Newton step past the test resolves it.
+            newton_step(model, &mut sol.q, &scaled(p))
+                .map_err(|reason| StaticError { lambda: 1.0, reason })?;
+            z = model.position(&sol.q, x)[1];
+        }
         if (z - z_target).abs() <= tol {
             return Ok(PointDeflection { q: sol.q, load: p, z, iterations: it });
         }
@@ -460,5 +485,32 @@ mod tests {
         let unstabilised = BeamConfig { axial_stabilisation: 0.0, ..pp };
         let f0 = modes(&BeamModel::new(&unstabilised, &bare()).unwrap()).frequencies_hz()[0];
         assert!(f0 < 0.1, "beam::element: expected the 2-point rule's zero-energy mode, got f = {f0}");
+    }
+}
+
+#[cfg(test)]
+mod hinged_tests {
+    use super::*;
+
+    /// The `hinged_flag` preset's beam (a soft joint, k_θ = 1e-3 N m/rad, at L/6)
+    /// released from a 0.04 m tip deflection (Fig. 8's `free_vibration` setting, as
+    /// `cargo xtask paper --preset hinged_flag` runs it). Through the soft joint the
+    /// tip moves ~1e4× more per newton of residual than the cantilever's, so the
+    /// residual tolerance relative to the load no longer resolves z to 1e-8 L: the
+    /// secant's correction of P was inside it and the solve returned the same shape.
+    #[test]
+    fn the_hinged_flag_is_deflected_to_its_height() {
+        for preset in ["hinged_flag", "root_hinged"] {
+            let c = crate::presets::preset(preset).unwrap();
+            let m = BeamModel::new(&c.beam, &c.patch).unwrap();
+            let d = deflect_point_to(&m, c.beam.length, 0.04, &StaticSettings::default())
+                .unwrap_or_else(|e| panic!("beam::static_solver: {preset}: {e}"));
+            assert!(
+                (d.z - 0.04).abs() <= 1e-8 * c.beam.length,
+                "beam::static_solver: {preset}: z = {} after {} secant iterations",
+                d.z,
+                d.iterations
+            );
+        }
     }
 }
