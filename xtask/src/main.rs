@@ -79,7 +79,8 @@ enum Task {
 /// there is the preset's value).
 #[derive(Args, Clone, Debug)]
 pub struct Scenario {
-    /// Preset (paper, free_vibration, coarse, fast, medium). The default, fast, is close
+    /// Preset (one of `flutter_physics::presets::PRESETS`: paper, free_vibration, coarse,
+    /// fast, medium, fixed_fixed, hinged_flag, root_hinged, reduced). The default, fast, is close
     /// to paper at 17 m/s (the summary states by how much) and runs in about real time;
     /// paper is the paper's 52 x 14 panels and 1e-4 s step, about 9 min of wall time
     /// per simulated second.

@@ -332,13 +332,17 @@ fn main() {
     }
     growth.report();
     scan.report();
+    // Over the tip's whole periods, as the FMU's statistics: the voltage's own
+    // crossings differ where it carries harmonics (root_hinged at 17 m/s, 1.5 s: 14.38 V
+    // over the voltage's own periods, 14.67 V over the tip's).
+    let interval = m_tip.interval_of(m_tip.whole_periods());
     println!(
         "LCO U {u} t {:.4}: f {:.4} Hz  rms tip {:.5} m  rms V {:.4} V  mean P {:.4e} W (last {win} s)",
         h.time(),
         m_tip.frequency(),
-        m_tip.rms(),
-        m_v.rms(),
-        m_p.mean()
+        m_tip.rms_over(interval),
+        m_v.rms_over(interval),
+        m_p.mean_over(interval)
     );
 }
 

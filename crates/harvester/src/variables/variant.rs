@@ -39,7 +39,7 @@ pub struct Variant {
 /// The stop times keep each default experiment to a few seconds of CPU. Measured with
 /// fmpy's `simulate_fmu` on the default experiments (2 cores shared with other jobs):
 /// `paper` 5.8 s of CPU for 0.02 s, `free_vibration` (the paper's lattice, released
-/// from the static deflection) 11.9 s for 0.05 s, `coarse` 7.3 s for 1 s, `fast` 2.7 s
+/// from the static deflection) 11.9 s for 0.05 s, `coarse` 3.6 s for 0.5 s, `fast` 2.7 s
 /// for 2 s, `medium` 4.8 s for 0.1 s, `fixed_fixed` (the paper's lattice) as `paper`;
 /// `hinged_flag` and `root_hinged` (`coarse`'s lattice, 12 elements) 3.6 s each for 0.5 s
 /// at 15 m/s (measured with `examples/flutter_probe`, the same physics without fmpy);
