@@ -6,8 +6,8 @@ Master (Gauss-Seidel on the grid t_n = n h, h = 1e-4 s): the harvester steps
 mean over the step); the circuit steps the same interval with i_s,n held (backward
 Euler, C^S and r on its side, so the loop is stable); its `terminal_voltage` V_n+1
 goes back to the harvester. Harvester: `fast`, `circuit.external = true`, 15 and
-17 m/s, internal step `solver.time_step` = TIME_STEP = 5e-5 s (two per communication
-step); circuit: C^S and r copied from the harvester's `patch_capacitance` and
+17 m/s, internal step `solver.time_step` = TIME_STEP = h (one per communication step);
+circuit: C^S and r copied from the harvester's `patch_capacitance` and
 `circuit.internal_resistance`, storage 10 uF and 100 uF from 0 V, no load, 2 s.
 
 What is checked, per case (each a property the coupling must have, none computed by
@@ -26,18 +26,21 @@ the code under test):
   the same rectifier and storage inside the harvester (`circuit.kind = rectifier`,
   solved with the beam by generalised-alpha Newton) at the same internal step, and
   the monolithic run's books: without a load the bridge's delivered energy equals the
-  stored energy, tolerance 1e-3. Measured: -0.008 % in all four cases. This checks
-  the coupling (port, circuit FMU, master), not the harvester's own step, which both
-  runs share: halving `solver.time_step` from 5e-5 s moves the monolithic stored
-  energy by -0.96 % (15 m/s) and -0.35 % (17 m/s) (docs/circuit-fmu.md, "The
-  monolithic reference").
+  stored energy, tolerance 1e-3. Measured: -0.003 to -0.004 % in the four cases. This
+  checks the coupling (port, circuit FMU, master), not the harvester's own step, which
+  both runs share: halving `solver.time_step` from 1e-4 s moves the monolithic stored
+  energy by -2.2 % (15 m/s) and -0.9 % (17 m/s) (docs/circuit-fmu.md, "Issue 14's
+  comparison").
 The stored energies at t = 2 s are reported (`pytest -s`).
 
 Suspect on failure: flutter_circuit::model (do_step), flutter_physics::piezo::rectifier,
 the harvester's Norton port (flutter_harvester::model, source_current), or the
 monolithic rectifier (flutter_physics::coupled::system).
-Cost: 4 x (80 000 co-simulated + 40 000 monolithic) internal harvester steps on
-`fast`; 795 s of wall time on a shared 2-core machine.
+Cost: 4 x (20 000 co-simulated + 20 000 monolithic) internal harvester steps on
+`fast`: 324 s of wall time for the four, one after the other, on the 2-core machine
+shared with two other simulations. With TIME_STEP = 5e-5 s (twice the steps, each with
+twice the wake rows) the four took 2981 s against 560 s now, both in pytest-xdist's two
+workers on the same loaded machine.
 """
 
 import math
@@ -55,12 +58,12 @@ CIRCUIT = os.environ.get("FLUTTER_CIRCUIT_FMU", str(ROOT / "target" / "fmu" / "F
 H = 1e-4
 T_END = 2.0
 # The harvester's internal step (`solver.time_step`) in both runs of the comparison
-# with the monolithic reference: two internal steps per communication step. At the
-# preset's (the internal step = h = 1e-4 s) the monolithic run itself moves by 2.2 %
-# (15 m/s) when its step is halved (the beam and lattice near the flutter onset,
-# common to both runs; the internal 1 MOhm load moves by 2.05 %); from 5e-5 s by
-# 0.96 %, an estimated 1.7 % above the limit (docs/circuit-fmu.md).
-TIME_STEP = 5e-5
+# with the monolithic reference: the communication step itself (the harvester's own
+# step error is common to both runs and is not what the test checks: the monolithic
+# run moves by 2.2 % at 15 m/s when this step is halved, docs/circuit-fmu.md).
+# Several internal steps per communication step in the port's mean source current
+# are checked by tests/python/test_norton_port.py (h = 1e-3 s on `fast` and `medium`).
+TIME_STEP = H
 # Stored energy at T_END, co-simulation against the monolithic run (issue 14).
 MONOLITHIC_TOLERANCE = 0.02
 CASES = [(15.0, 10e-6), (15.0, 100e-6), (17.0, 10e-6), (17.0, 100e-6)]
