@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_coarse" guid="{1aa6fdc2-64f4-7528-3e36-3c518b62e1b1}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset coarse" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_coarse" guid="{9860ad42-6781-7036-6db6-7cd5e0f173af}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset coarse" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester_coarse" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -478,7 +478,7 @@
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="100000" start="400"/>
+      <Integer min="1" max="100000" start="200"/>
     </ScalarVariable>
     <!-- index 86 -->
     <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_hinged_flag" guid="{efa5d359-7694-1e38-cae4-3c047daf27e1}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset hinged_flag" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="FlutterHarvester_hinged_flag" guid="{15e6e003-ace9-da86-2129-4b3ed15e865f}" description="Piezoelectric flutter energy harvester: nonlinear ANCF beam + 3D UVLM + piezo circuit; start values: preset hinged_flag" generationTool="flutter_harvester 0.1.0 (cargo xtask codegen)" version="0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="flutter_harvester_hinged_flag" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -478,7 +478,7 @@
     </ScalarVariable>
     <!-- index 85 -->
     <ScalarVariable name="aero.max_wake_rows" valueReference="807" description="cap on the committed wake rows (bounds memory, also at zero flow speed)" causality="parameter" variability="fixed" initial="exact">
-      <Integer min="1" max="100000" start="400"/>
+      <Integer min="1" max="100000" start="200"/>
     </ScalarVariable>
     <!-- index 86 -->
     <ScalarVariable name="solver.time_step" valueReference="900" description="internal time step, Table 3; each doStep takes ceil(h / time_step) equal sub-steps" causality="parameter" variability="fixed" initial="exact">

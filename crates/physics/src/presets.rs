@@ -103,6 +103,7 @@ pub fn preset(name: &str) -> Option<HarvesterConfig> {
             // (t = 0.38 s).
             c.aero.panels_chordwise = 26;
             c.solver.time_step = 2.0e-4;
+            wake_age_cap(&mut c);
         }
         "fixed_fixed" => {
             // Clamped at both ends: the trailing edge does not move, the neutral axis
@@ -180,6 +181,23 @@ fn coarse(c: &mut HarvesterConfig) {
     // split at 15–25 m/s (bit-identical limit cycles), 3.7 % at 30 m/s, and
     // 40 m/s runs 1 s (docs/robustness.md, The resolved step on `coarse`).
     c.solver.trailing_edge_travel = 0.5;
+    wake_age_cap(c);
+}
+
+/// The free wake's row cap on a 2e-4 s step: 200 rows, 40 ms of wake, the age that
+/// `paper`'s default 400 rows hold at 1e-4 s. The cap binds only where the length rule
+/// would keep more rows, below U ≈ 0.195 m / (200 × 2e-4 s) = 4.9 m/s: at 8, 15 and 20
+/// m/s the runs keep at most 125, 72 and 70 rows (`coarse`; `medium` 125, 66, 68) and are
+/// bit-identical to the 400-row ones. In still air, where the rows pile up at the
+/// trailing edge, it is the convection's cost (∝ rows²) that the cap sets. Measured after
+/// the §3.2 start at U = 0 (docs/robustness.md, "The row cap in still air"), 400 → 200
+/// rows: `coarse` 156 → 43 s of CPU per simulated second, `medium` 757 → 201 s; the RMS
+/// tip over 0.5–1 s 3.01 → 3.34 mm (`coarse`) and 3.36 → 3.67 mm (`medium`), +9–11 %: in
+/// still air the old rows stay at the plate and take part in the damping of its free
+/// motion; that motion delivers ~2.5e-7 W (against mW in a flutter limit cycle). The
+/// hinged presets, on `coarse`'s lattice and step, inherit it.
+fn wake_age_cap(c: &mut HarvesterConfig) {
+    c.aero.max_wake_rows = 200;
 }
 
 /// The hinged presets' discretisation: `coarse`'s lattice and step, 12 elements.
