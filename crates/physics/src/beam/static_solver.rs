@@ -495,9 +495,10 @@ mod hinged_tests {
     /// The `hinged_flag` preset's beam (a soft joint, k_θ = 1e-3 N m/rad, at L/6)
     /// released from a 0.04 m tip deflection (Fig. 8's `free_vibration` setting, as
     /// `cargo xtask paper --preset hinged_flag` runs it). Through the soft joint the
-    /// tip moves ~1e4× more per newton of residual than the cantilever's, so the
-    /// residual tolerance relative to the load no longer resolves z to 1e-8 L: the
-    /// secant's correction of P was inside it and the solve returned the same shape.
+    /// tip moves far more per newton of residual than the cantilever's, so the solve's
+    /// convergence test (its tolerance relative to the load, its round-off floor) no
+    /// longer resolves z to 1e-8 L: the secant's correction of P was inside it and the
+    /// solve returned the same shape (z = 0.03999996 m on `hinged_flag` before).
     #[test]
     fn the_hinged_flag_is_deflected_to_its_height() {
         for preset in ["hinged_flag", "root_hinged"] {
