@@ -16,7 +16,7 @@
 //! - Paper §3.1.
 
 use super::dynamics::SecondOrderSystem;
-use super::linalg::{SingularMatrix, SystemMatrix};
+use super::linalg::{BandMatrix, SingularMatrix, SystemMatrix};
 use super::model::BeamModel;
 
 /// Settings of the static solver.
@@ -122,6 +122,26 @@ fn norm(x: &[f64]) -> f64 {
     x.iter().map(|v| v * v).sum::<f64>().sqrt()
 }
 
+/// The residual F(q) − g into `r` and the tangent ∂F/∂q into `k`.
+fn assemble(model: &BeamModel, q: &[f64], g: &[f64], k: &mut BandMatrix, r: &mut [f64]) {
+    k.set_zero();
+    r.fill(0.0);
+    model.add_elastic_force_tangent(q, r, Some((1.0, k)));
+    for (ri, gi) in r.iter_mut().zip(g) {
+        *ri -= gi;
+    }
+}
+
+/// The Newton correction q ← q − K⁻¹ r (`r` is overwritten).
+fn correct(k: &mut BandMatrix, r: &mut [f64], q: &mut [f64]) -> Result<(), StaticFailure> {
+    k.factor().map_err(StaticFailure::Singular)?;
+    k.solve_in_place(r);
+    for (qi, d) in q.iter_mut().zip(r.iter()) {
+        *qi -= d;
+    }
+    Ok(())
+}
+
 /// Newton at a fixed load; Ok(iterations) or Err(reason). `q` is updated in place.
 fn newton(model: &BeamModel, q: &mut [f64], g: &[f64], s: &StaticSettings) -> Result<usize, StaticFailure> {
     let mut k = model.new_matrix();
@@ -129,12 +149,7 @@ fn newton(model: &BeamModel, q: &mut [f64], g: &[f64], s: &StaticSettings) -> Re
     let gn = norm(g);
     let mut r = vec![0.0; q.len()];
     for it in 0..=s.max_iterations {
-        k.set_zero();
-        r.fill(0.0);
-        model.add_elastic_force_tangent(q, &mut r, Some((1.0, &mut k)));
-        for (ri, gi) in r.iter_mut().zip(g) {
-            *ri -= gi;
-        }
+        assemble(model, q, g, &mut k, &mut r);
         let res = norm(&r);
         if !res.is_finite() {
             return Err(StaticFailure::NonFiniteResidual);
@@ -145,11 +160,7 @@ fn newton(model: &BeamModel, q: &mut [f64], g: &[f64], s: &StaticSettings) -> Re
         if it == s.max_iterations {
             break;
         }
-        k.factor().map_err(StaticFailure::Singular)?;
-        k.solve_in_place(&mut r);
-        for (qi, d) in q.iter_mut().zip(&r) {
-            *qi -= d;
-        }
+        correct(&mut k, &mut r, q)?;
     }
     Err(StaticFailure::NotConverged { iterations: s.max_iterations, load: gn })
 }
@@ -158,15 +169,8 @@ fn newton(model: &BeamModel, q: &mut [f64], g: &[f64], s: &StaticSettings) -> Re
 fn newton_step(model: &BeamModel, q: &mut [f64], g: &[f64]) -> Result<(), StaticFailure> {
     let mut k = model.new_matrix();
     let mut r = vec![0.0; q.len()];
-    model.add_elastic_force_tangent(q, &mut r, Some((1.0, &mut k)));
-    for (ri, gi) in r.iter_mut().zip(g) {
-        *ri -= gi;
-    }
-    k.factor().map_err(StaticFailure::Singular)?;
-    k.solve_in_place(&mut r);
-    for (qi, d) in q.iter_mut().zip(&r) {
-        *qi -= d;
-    }
+    assemble(model, q, g, &mut k, &mut r);
+    correct(&mut k, &mut r, q)?;
     if q.iter().all(|v| v.is_finite()) { Ok(()) } else { Err(StaticFailure::NonFiniteResidual) }
 }
 
@@ -246,7 +250,8 @@ pub fn deflect_point_to(
     k0.solve_in_place(&mut dq);
     let q_lin: Vec<f64> = model.reference().iter().zip(&dq).map(|(a, b)| a + b).collect();
     let dzdp = model.position(&q_lin, x)[1] - z0;
-    // The static residual tolerance (1e-10) limits z to ~1e-10 relative.
+    // The static residual tolerance (1e-10) limits z to ~1e-10 relative (through a
+    // soft joint more: the Newton step past the test below).
     let tol = 1e-8 * model.length();
     let (mut p_prev, mut z_prev) = (0.0, z0);
     let mut q = model.reference();
