@@ -35,8 +35,9 @@ use crate::{root, run_output, target_dir};
 
 #[derive(Args, Debug)]
 pub struct ReduceArgs {
-    /// The full model's preset (paper: ~300 s of CPU per simulated second and run, 14 s
-    /// of simulated time in all; fast: seconds).
+    /// The full model's preset (paper: ~300–400 s of CPU per simulated second and
+    /// run; 8.7 s of simulated time to identify, 3.4 s to validate, 10 s more with
+    /// `--long`; fast: seconds).
     #[arg(long, default_value = "paper")]
     pub preset: String,
     /// Run the full model again even where its trace exists.
@@ -95,9 +96,11 @@ pub const CASES: &[Case] = &[
         role: Role::Identify,
         force: 1.0,
     },
+    Case { name: "rest12", schedule: "0:12,0.8:12", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest16", schedule: "0:16,1.0:16", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest18", schedule: "0:18,0.8:18", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "weak16", schedule: "0:16,1.2:16", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "weak18", schedule: "0:18,0.7:18", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "weak20", schedule: "0:20,0.6:20", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "val15", schedule: "0:15,1.5:15", load: Some(1e6), role: Role::Validate, force: 1.0 },

@@ -366,12 +366,7 @@ pub fn identify(
         g.sort_by(f64::total_cmp);
         g.get(g.len() / 2).is_some_and(|m| *m < 1.0)
     };
-    let limit = |t: &Total| {
-        (1..na).find(|&k| t.growth[k - 1] > 0.0 && t.growth[k] <= 0.0).map_or(t.hi, |k| {
-            let (g0, g1) = (t.growth[k - 1], t.growth[k]);
-            amplitudes[k - 1] + (amplitudes[k] - amplitudes[k - 1]) * g0 / (g0 - g1)
-        })
-    };
+    let limit = |t: &Total| super::limit_amplitude(&amplitudes, &t.growth).unwrap_or(t.hi);
     for i in 0..totals.len() {
         if wide(&totals[i]) || !on_limit_cycle(&accs[i]) {
             continue;

@@ -19,7 +19,22 @@
 //! with σ and ω the open-circuit growth rate and frequency (Q = 0), tabulated on an
 //! (A, U) grid, linear in A between the amplitude nodes and polynomial in U through
 //! the nearest speed nodes ([`speed_weights`]), m(U) the modal mass and ω̄(U) the
-//! limit-cycle frequency of the identification run at U (the same weights in U). For constant σ, ω the solution is A e^{σt} cos(√(ω² − σ²) t).
+//! limit-cycle frequency of the identification run at U (the same weights in U). For
+//! constant σ, ω the solution is A e^{σt} cos(√(ω² − σ²) t).
+//!
+//! Above the onset the tables are interpolated in U along the limit cycles, not at
+//! a fixed amplitude: where every node of the polynomial's stencil has a limit
+//! cycle a_i (its open-circuit σ crosses zero, [`limit_amplitude`]), σ(A, U) =
+//! Σ w_i σ_i(A a_i/ā) and ω²(A, U) = Σ w_i ω_i(A a_i/ā)² with ā² = Σ w_i a_i², so
+//! that the limit cycle between the nodes is the polynomial through theirs. At a
+//! fixed amplitude the nodes' σ near a limit cycle differ by several 1/s (their
+//! crossings lie tens of volts apart) and the outer nodes enter with amplitudes they
+//! were not identified at: the limit cycle between the nodes bulged. Measured on the
+//! data of 2026-12-24 (`paper`, 1 MΩ, RMS tip): 18 m/s predicted from the other
+//! nodes +8.2 % at a fixed amplitude, +2.2 % along the limit cycles; 16 m/s, whose
+//! stencil without it includes the 12 m/s node (no limit cycle: fixed amplitude),
+//! +5.3 %. Below the onset (a node of the stencil without a limit cycle) the tables
+//! are interpolated at a fixed amplitude.
 //! The circuit sees the Norton source i_s = −C^S Δx/h of each step (held over the
 //! step: its charge is exact) and is advanced over the step by the full model's own
 //! code: for the load R ∥ r its exact response to the held current
@@ -210,6 +225,8 @@ pub struct RomSnapshot {
 #[derive(Clone, Debug)]
 pub struct Reduced {
     data: std::sync::Arc<RomData>,
+    /// [`limit_amplitude`] of each node's open-circuit growth table.
+    limits: Vec<Option<f64>>,
     c_s: f64,
     length: f64,
     state: RomState,
@@ -252,6 +269,42 @@ pub fn speed_weights(nodes: &[SpeedNode], u: f64) -> ([(usize, f64); 4], usize) 
     (out, hi - lo)
 }
 
+/// The limit-cycle amplitude of a growth table on `amplitudes`: its first downward
+/// zero crossing (linear between the nodes), `None` where σ does not cross zero
+/// downward (below the onset, every amplitude decays).
+pub fn limit_amplitude(amplitudes: &[f64], growth: &[f64]) -> Option<f64> {
+    (1..amplitudes.len().min(growth.len())).find(|&k| growth[k - 1] > 0.0 && growth[k] <= 0.0).map(|k| {
+        let (g0, g1) = (growth[k - 1], growth[k]);
+        amplitudes[k - 1] + (amplitudes[k] - amplitudes[k - 1]) * g0 / (g0 - g1)
+    })
+}
+
+/// Table `t` on the uniform `amplitudes` at `a` (linear between the nodes, the last
+/// interval's straight line past the last).
+fn table_at(amplitudes: &[f64], t: &[f64], a: f64) -> f64 {
+    let da = amplitudes[1] - amplitudes[0];
+    let k = ((a / da) as usize).min(amplitudes.len() - 2);
+    lerp(t[k], t[k + 1], a / da - k as f64)
+}
+
+/// The amplitude scales a_i/ā of the interpolation along the limit cycles, one per
+/// entry of the weights `w` of [`speed_weights`] (node i, weight w_i):
+/// ā² = Σ w_i a_i², a_i the nodes' [`limit_amplitude`]s. `None` (interpolate at a
+/// fixed amplitude) where a node of the stencil has no limit cycle.
+fn scale_along_limit_cycles(w: &[(usize, f64)], limits: &[Option<f64>]) -> Option<[f64; 4]> {
+    let mut a = [0.0; 4];
+    let mut a_sq = 0.0;
+    for (slot, &(i, c)) in w.iter().enumerate().take(4) {
+        a[slot] = limits.get(i).copied().flatten()?;
+        a_sq += c * a[slot] * a[slot];
+    }
+    if !(a_sq > 0.0) {
+        return None;
+    }
+    let a_bar = a_sq.sqrt();
+    Some(a.map(|a_i| a_i / a_bar))
+}
+
 impl Reduced {
     /// The reduced model of `config` (its `fluid.flow_speed` the speed at t = 0) from
     /// `data`; refuses parameters it cannot represent, naming them.
@@ -267,7 +320,9 @@ impl Reduced {
             return Err("the reduced model's data holds no tables".into());
         }
         let c_s = crate::piezo::patch::capacitance(config);
-        let row = Self::row_of(&data, config.fluid.flow_speed);
+        let limits: Vec<Option<f64>> =
+            data.nodes.iter().map(|n| limit_amplitude(&data.amplitudes, &n.growth)).collect();
+        let row = Self::row_of(&data, &limits, config.fluid.flow_speed);
         // starting amplitude: log-linear in U between the nodes that have one
         let starts: Vec<(f64, f64)> =
             data.nodes.iter().filter_map(|n| n.start_amplitude.map(|a| (n.flow_speed, a.ln()))).collect();
@@ -292,6 +347,7 @@ impl Reduced {
             RomState { x: x0, circuit: RectifierState { v: 0.0, v_st, load_on }, ..Default::default() };
         let mut rom = Self {
             data,
+            limits,
             c_s,
             length: config.beam.length,
             state,
@@ -318,7 +374,7 @@ impl Reduced {
     }
 
     /// The tables at U, linear between the nodes, the end nodes' outside.
-    fn row_of(data: &RomData, u: f64) -> Row {
+    fn row_of(data: &RomData, limits: &[Option<f64>], u: f64) -> Row {
         let mut row = Row {
             flow_speed: f64::NAN,
             growth: Vec::new(),
@@ -330,22 +386,39 @@ impl Reduced {
             lift: [0.0; 2],
             shape: Vec::new(),
         };
-        Self::fill_row(data, u, &mut row);
+        Self::fill_row(data, limits, u, &mut row);
         row
     }
 
     /// [`Self::row_of`] into an existing row, reusing its buffers: a wind record
     /// changes U at every communication step.
-    fn fill_row(data: &RomData, u: f64, row: &mut Row) {
+    fn fill_row(data: &RomData, limits: &[Option<f64>], u: f64, row: &mut Row) {
         let n = &data.nodes;
         let (w, k) = speed_weights(n, u);
         let w = &w[..k];
         let sum = |f: &dyn Fn(&SpeedNode) -> f64| w.iter().map(|&(i, c)| c * f(&n[i])).sum::<f64>();
         row.flow_speed = u;
         row.growth.clear();
-        row.growth.extend((0..data.amplitudes.len()).map(|a| sum(&|s| s.growth[a])));
         row.omega_sq.clear();
-        row.omega_sq.extend((0..data.amplitudes.len()).map(|a| sum(&|s| s.frequency[a] * s.frequency[a])));
+        let amps = &data.amplitudes;
+        match scale_along_limit_cycles(w, limits) {
+            // along the limit cycles: node i's tables at A a_i/ā
+            Some(scale) => {
+                for &a in amps {
+                    let (mut g, mut o) = (0.0, 0.0);
+                    for (&(i, c), r) in w.iter().zip(scale) {
+                        g += c * table_at(amps, &n[i].growth, a * r);
+                        o += c * table_at(amps, &n[i].frequency, a * r).powi(2);
+                    }
+                    row.growth.push(g);
+                    row.omega_sq.push(o);
+                }
+            }
+            None => {
+                row.growth.extend((0..amps.len()).map(|a| sum(&|s| s.growth[a])));
+                row.omega_sq.extend((0..amps.len()).map(|a| sum(&|s| s.frequency[a] * s.frequency[a])));
+            }
+        }
         row.mass = sum(&|s| s.modal_mass);
         row.reference_frequency = sum(&|s| s.reference_frequency);
         row.tip = [sum(&|s| s.tip[0]), sum(&|s| s.tip[1])];
@@ -402,7 +475,7 @@ impl Reduced {
         n: usize,
     ) -> Result<Option<String>, String> {
         if u != self.row.flow_speed {
-            Self::fill_row(&self.data, u, &mut self.row);
+            Self::fill_row(&self.data, &self.limits, u, &mut self.row);
             self.fill_shape_gains();
         }
         let s = self.state;
@@ -705,6 +778,72 @@ mod tests {
         assert_eq!(speed_weights(&nodes, 25.0).1, 1);
         assert_eq!(speed_weights(&nodes, 25.0).0[0], (4, 1.0));
         assert_eq!(speed_weights(&nodes, 10.0).0[0], (0, 1.0));
+    }
+
+    /// Nodes at 12–20 m/s whose σ falls linearly to zero at the limit cycles `a`
+    /// (σ = 5 (1 − A/a_i) 1/s; `None`: σ = −6 1/s at every amplitude), ω constant.
+    fn fan(a: &[Option<f64>]) -> Reduced {
+        let (data, cfg) = constant(0.0, 160.0, 3e-11);
+        let amplitudes: Vec<f64> = (0..33).map(|k| 10.0 * k as f64).collect();
+        let nodes = a
+            .iter()
+            .enumerate()
+            .map(|(i, a_i)| SpeedNode {
+                flow_speed: 12.0 + 2.0 * i as f64,
+                growth: amplitudes.iter().map(|&x| a_i.map_or(-6.0, |a_i| 5.0 * (1.0 - x / a_i))).collect(),
+                frequency: vec![160.0; amplitudes.len()],
+                ..data.nodes[0].clone()
+            })
+            .collect();
+        let data = RomData { amplitudes, nodes, ..(*data).clone() };
+        Reduced::new(Arc::new(data), &cfg).expect("representable")
+    }
+
+    /// Above the onset the limit cycle between the nodes is the polynomial through
+    /// theirs (ā² = Σ w_i a_i², module docs): here within 1e-9 V at 15–20 m/s,
+    /// while at a fixed amplitude it would bulge; below the onset (a node without a
+    /// limit cycle in the stencil) the row is the polynomial at a fixed amplitude.
+    #[test]
+    fn tables_are_interpolated_along_the_limit_cycles() {
+        let a = [None, Some(40.0), Some(130.0), Some(175.0), Some(205.0)];
+        let mut rom = fan(&a);
+        for u in [16.0, 16.5, 17.0, 18.6, 19.0, 20.0] {
+            Reduced::fill_row(&rom.data, &rom.limits, u, &mut rom.row);
+            let (w, k) = speed_weights(&rom.data.nodes, u);
+            let a_bar = w[..k].iter().map(|&(i, c)| c * a[i].unwrap().powi(2)).sum::<f64>().sqrt();
+            let crossing = limit_amplitude(&rom.data.amplitudes, &rom.row.growth).expect("a limit cycle");
+            assert!(
+                (crossing - a_bar).abs() < 1e-9,
+                "at {u} m/s: σ crosses 0 at {crossing} V, not {a_bar} V"
+            );
+            // at a fixed amplitude the crossing would be another one
+            let fixed: Vec<f64> =
+                (0..33).map(|m| w[..k].iter().map(|&(i, c)| c * rom.data.nodes[i].growth[m]).sum()).collect();
+            let at_fixed = limit_amplitude(&rom.data.amplitudes, &fixed).expect("a limit cycle");
+            if rom.data.nodes.iter().all(|n| n.flow_speed != u) {
+                assert!((at_fixed - a_bar).abs() > 1.0, "at {u} m/s the test does not tell the two apart");
+            }
+        }
+        // 14–16 m/s: the stencil holds the 12 m/s node (no limit cycle)
+        for u in [14.5, 15.0, 15.9] {
+            Reduced::fill_row(&rom.data, &rom.limits, u, &mut rom.row);
+            let (w, k) = speed_weights(&rom.data.nodes, u);
+            assert!(w[..k].iter().any(|&(i, _)| i == 0), "at {u} m/s");
+            for m in 0..33 {
+                let fixed: f64 = w[..k].iter().map(|&(i, c)| c * rom.data.nodes[i].growth[m]).sum();
+                assert_eq!(rom.row.growth[m], fixed, "at {u} m/s, amplitude node {m}");
+            }
+        }
+    }
+
+    /// The first downward crossing, linear between the nodes; none for a table that
+    /// only decays or only grows.
+    #[test]
+    fn limit_amplitude_is_the_first_downward_crossing() {
+        let a = [0.0, 10.0, 20.0, 30.0];
+        assert_eq!(limit_amplitude(&a, &[3.0, 1.0, -1.0, 2.0]), Some(15.0));
+        assert_eq!(limit_amplitude(&a, &[-3.0, -1.0, -1.0, -2.0]), None);
+        assert_eq!(limit_amplitude(&a, &[3.0, 1.0, 1.0, 2.0]), None);
     }
 
     /// Open circuit (no leakage, Q = 0 from the start): x = A e^{σt} cos(√(ω² − σ²) t)
