@@ -36,7 +36,7 @@ use crate::{root, run_output, target_dir};
 #[derive(Args, Debug)]
 pub struct ReduceArgs {
     /// The full model's preset (paper: ~300–400 s of CPU per simulated second and
-    /// run; 8.7 s of simulated time to identify, 3.4 s to validate, 10 s more with
+    /// run; 10 s of simulated time to identify, 3.4 s to validate, 10 s more with
     /// `--long`; fast: seconds).
     #[arg(long, default_value = "paper")]
     pub preset: String,
@@ -100,6 +100,7 @@ pub const CASES: &[Case] = &[
     Case { name: "rest14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest16", schedule: "0:16,1.0:16", load: Some(1e6), role: Role::Identify, force: 1.0 },
     Case { name: "rest18", schedule: "0:18,0.8:18", load: Some(1e6), role: Role::Identify, force: 1.0 },
+    Case { name: "weak14", schedule: "0:14,1.3:14", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "weak16", schedule: "0:16,1.2:16", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "weak18", schedule: "0:18,0.7:18", load: Some(1e6), role: Role::Identify, force: 0.01 },
     Case { name: "weak20", schedule: "0:20,0.6:20", load: Some(1e6), role: Role::Identify, force: 0.01 },
@@ -706,7 +707,7 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
         md.push('\n');
     }
     let (u_lo, u_hi) = (d.nodes[0].flow_speed, d.nodes[d.nodes.len() - 1].flow_speed);
-    md.push_str(&format!("## What the reduced model leaves out\n\nOne mode: the first bending mode that the starting force leaves ringing at ~7 Hz (visible in the full model's first 0.5 s) is not in it, nor any memory of the wake beyond the amplitude (a growth and a decay through the same amplitude at the same speed share one σ). Between the identified speeds the tables are the polynomial in U through the two bracketing speeds and one more on each side where there is one (`rom::speed_weights`). The starting force is not modelled: a run from rest starts at t = 0 with the amplitude identified for it (`start_amplitude`, interpolated in log between the speeds). Outside {u_lo}–{u_hi} m/s and above the identified amplitudes it extrapolates, and says so once.\n\n"));
+    md.push_str(&format!("## What the reduced model leaves out\n\nOne mode: the first bending mode that the starting force leaves ringing at ~7 Hz (visible in the full model's first 0.5 s) is not in it, nor any memory of the wake beyond the amplitude (a growth and a decay through the same amplitude at the same speed share one σ). Between the identified speeds the tables are the polynomial in U through the two bracketing speeds and one more on each side where there is one (`rom::speed_weights`), taken along the speeds' limit cycles above the onset (each speed's tables at the same fraction of its limit-cycle amplitude, so that the limit cycle is the polynomial through theirs) and at a fixed amplitude below it (`flutter_physics::rom` docs). The starting force is not modelled: a run from rest starts at t = 0 with the amplitude identified for it (`start_amplitude`, interpolated in log between the speeds). Outside {u_lo}–{u_hi} m/s and above the identified amplitudes it extrapolates, and says so once.\n\n"));
     md.push_str("## Time histories\n\n");
     for (name, png) in &figures {
         writeln!(
