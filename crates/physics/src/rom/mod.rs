@@ -35,6 +35,7 @@
 //! stencil without it includes the 12 m/s node (no limit cycle: fixed amplitude),
 //! +5.3 %. Below the onset (a node of the stencil without a limit cycle) the tables
 //! are interpolated at a fixed amplitude.
+//!
 //! The circuit sees the Norton source i_s = −C^S Δx/h of each step (held over the
 //! step: its charge is exact) and is advanced over the step by the full model's own
 //! code: for the load R ∥ r its exact response to the held current
@@ -43,15 +44,19 @@
 //! monotone over the step, the bridge starts conducting at most once, and the step
 //! conserves the source's charge h i_s, only its split between C^S and the bridge
 //! being taken from the step's end. Against 100 sub-steps per 1 ms step, one step
-//! moves the energy delivered to the storage in 5 s from rest by −0.03 … −0.10 %
+//! moves the energy delivered to the storage in 5 s from rest by −0.02 … −0.10 %
 //! and, with the 10 MΩ storage load, the stored energy at 5 s by −0.06 … −0.12 %
 //! (15 and 17 m/s, 10 and 100 µF; with the threshold load cycling, the stored
-//! energy at an instant by up to −0.9 %, a shift of the switching phase;
+//! energy at an instant by −0.17 … +0.24 %, a shift of the switching phase;
 //! `cargo run --release -p flutter_physics --example rom_rectifier_steps`); for
-//! the Norton port the terminal voltage is imposed. The circuit's charge then acts
-//! back on the mode at the next step (the electric energy is ~1e-3 of the mode's: the
-//! explicit lag is the same weak one as the Norton port's). The mode is advanced by
-//! the classical Runge–Kutta scheme with Q held over the step.
+//! the Norton port the terminal voltage is imposed. The mode is advanced by the
+//! classical Runge–Kutta scheme with the charge Q = C^S (V + x) at each stage from
+//! the stage's x and the circuit's response to it ([`StageCharge`]: exact for the
+//! load R ∥ r and the Norton port's imposed V; held over the step for the
+//! rectifier, whose bridge acts back a step late; the electric energy is ~1e-3 of
+//! the mode's). With Q held for every circuit the limit cycle's error was first
+//! order in h: at 17 m/s and 1 MΩ the RMS voltage −0.063 % at 1 ms and −0.0055 % at
+//! 0.1 ms from its h → 0 value.
 //!
 //! The tip displacement, the beam shape at 21 stations (probe positions between them
 //! linearly interpolated) and the lift are a x + b ẋ/ω̄ with gains (a, b) fitted on
@@ -235,6 +240,41 @@ pub struct Reduced {
     /// the current row (refilled when the row is): the FMU reads the shape after
     /// every step.
     shape_gains: [[f64; 2]; SHAPE_STATIONS],
+}
+
+/// The patch charge Q at a Runge–Kutta stage of a step from (x₀, V₀):
+/// Q(x) = Q₀ + C^S [(1 − φ)(x − x₀) + (d − 1) V₀], the circuit's response over the
+/// stage's time to x moving linearly from x₀ ([`relaxation_over_step`]: V = d V₀ −
+/// φ (x − x₀)). Exact for the load R ∥ r; for the Norton port V is imposed (d = 1,
+/// φ = 0: Q = C^S (V + x)); for the rectifier Q is held (d = φ = 1), its bridge
+/// being advanced after the step. Holding Q for every circuit made the limit cycle's
+/// error first order in h (module docs).
+struct StageCharge {
+    c_s: f64,
+    x0: f64,
+    v0: f64,
+    q0: f64,
+    /// (d, φ) over h/2 and h.
+    half: (f64, f64),
+    full: (f64, f64),
+}
+
+impl StageCharge {
+    fn new(circuit: &Circuit, c_s: f64, h: f64, x0: f64, v0: f64) -> Self {
+        let (half, full) = match circuit {
+            Circuit::Resistive { load, leakage } => {
+                let g = parallel_conductance(*load, *leakage);
+                (relaxation_over_step(0.5 * h, c_s, g), relaxation_over_step(h, c_s, g))
+            }
+            Circuit::Norton { .. } => ((1.0, 0.0), (1.0, 0.0)),
+            Circuit::Rectifier { .. } => ((1.0, 1.0), (1.0, 1.0)),
+        };
+        Self { c_s, x0, v0, q0: c_s * (v0 + x0), half, full }
+    }
+
+    fn at(&self, (d, phi): (f64, f64), x: f64) -> f64 {
+        self.q0 + self.c_s * ((1.0 - phi) * (x - self.x0) + (d - 1.0) * self.v0)
+    }
 }
 
 fn lerp(a: f64, b: f64, w: f64) -> f64 {
@@ -450,7 +490,7 @@ impl Reduced {
         (lerp(r.growth[k], r.growth[k + 1], w), lerp(r.omega_sq[k], r.omega_sq[k + 1], w))
     }
 
-    /// ẍ at (x, ẋ) with the charge `q` held.
+    /// ẍ at (x, ẋ) with the charge `q`.
     fn accel(&self, x: f64, v: f64, q: f64) -> f64 {
         let amp = (x * x + (v / self.row.reference_frequency).powi(2)).sqrt();
         let (s, w2) = self.tables(amp);
@@ -483,13 +523,16 @@ impl Reduced {
             Circuit::Norton { terminal_voltage } => *terminal_voltage,
             _ => s.circuit.v,
         };
-        let q = self.c_s * (v_terminal + s.x);
-        // classical Runge–Kutta on (x, ẋ)
+        // classical Runge–Kutta on (x, ẋ), the charge at each stage from its x
         let (x, v) = (s.x, s.x_dot);
-        let k1 = (v, self.accel(x, v, q));
-        let k2 = (v + 0.5 * h * k1.1, self.accel(x + 0.5 * h * k1.0, v + 0.5 * h * k1.1, q));
-        let k3 = (v + 0.5 * h * k2.1, self.accel(x + 0.5 * h * k2.0, v + 0.5 * h * k2.1, q));
-        let k4 = (v + h * k3.1, self.accel(x + h * k3.0, v + h * k3.1, q));
+        let charge = StageCharge::new(circuit, self.c_s, h, x, v_terminal);
+        let k1 = (v, self.accel(x, v, charge.q0));
+        let xa = x + 0.5 * h * k1.0;
+        let k2 = (v + 0.5 * h * k1.1, self.accel(xa, v + 0.5 * h * k1.1, charge.at(charge.half, xa)));
+        let xb = x + 0.5 * h * k2.0;
+        let k3 = (v + 0.5 * h * k2.1, self.accel(xb, v + 0.5 * h * k2.1, charge.at(charge.half, xb)));
+        let xc = x + h * k3.0;
+        let k4 = (v + h * k3.1, self.accel(xc, v + h * k3.1, charge.at(charge.full, xc)));
         let x1 = x + h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
         let v1 = v + h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
         let i_s = -self.c_s * (x1 - x) / h;
@@ -904,7 +947,7 @@ mod tests {
     /// The `reduced` preset steps the mode once per 1 ms (`solver.time_step`): on the
     /// committed data at 17 m/s and 1 MΩ, 2 s from rest, its limit cycle over the last
     /// 0.5 s is that of the validated step 1e-4 s within 0.05 % in frequency and RMS
-    /// voltage and 0.1 % in mean power (measured: −0.0003 %, −0.037 %, −0.073 %).
+    /// voltage and 0.1 % in mean power (measured: −0.0005 %, −0.0086 %, −0.016 %).
     #[test]
     fn the_presets_step_gives_the_limit_cycle_of_the_validated_step() {
         let data = Arc::new(paper_data().expect("committed data parses"));
