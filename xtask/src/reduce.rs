@@ -367,6 +367,51 @@ pub fn onset(points: &[(f64, f64)]) -> Option<f64> {
     }
 }
 
+/// The report's check of the interpolation in U on the identification's own data:
+/// each inner speed's limit cycle from rest at the identification load, from the
+/// tables without that speed against the tables with it (twice the node spacing:
+/// an upper estimate of the interpolation's error between the nodes).
+fn interpolation_check(
+    md: &mut String,
+    d: &Arc<RomData>,
+    cfg: &flutter_physics::HarvesterConfig,
+    h: f64,
+) -> Result<(), String> {
+    md.push_str("## The interpolation in U, on the identified speeds
+
+Each inner speed's limit cycle from rest (2 s, the last 0.3 s, the identification load) predicted from the tables of the other speeds, against the tables with it: the interpolation's error at twice the node spacing, from the identification's data alone.
+
+| U [m/s] | RMS tip with it [mm] | without it | Δ | f with it [Hz] | without it | Δ |
+|---|---|---|---|---|---|---|
+");
+    let cycle = |data: &Arc<RomData>, u: f64| -> Result<Option<LimitCycle>, String> {
+        let rom = rom_run(data, cfg, &Schedule(vec![(0.0, u), (2.0, u)]), h)?;
+        Ok(limit_cycle(&rom.t, &rom.tip, &rom.voltage, &rom.power, 0.3))
+    };
+    for k in 1..d.nodes.len().saturating_sub(1) {
+        let u = d.nodes[k].flow_speed;
+        let mut without = (**d).clone();
+        without.nodes.remove(k);
+        let (Some(a), Some(b)) = (cycle(d, u)?, cycle(&Arc::new(without), u)?) else {
+            writeln!(md, "| {u} | no whole periods ||||||").expect("string");
+            continue;
+        };
+        writeln!(
+            md,
+            "| {u} | {:.3} | {:.3} | {:+.2} % | {:.4} | {:.4} | {:+.2} % |",
+            1e3 * a.rms_tip,
+            1e3 * b.rms_tip,
+            pct(a.rms_tip, b.rms_tip),
+            a.frequency,
+            b.frequency,
+            pct(a.frequency, b.frequency)
+        )
+        .expect("string");
+    }
+    md.push('\n');
+    Ok(())
+}
+
 pub fn run(args: &ReduceArgs) -> Result<(), String> {
     let preset = args.preset.as_str();
     // with the shipped data kept, the identification runs are not needed
@@ -706,6 +751,7 @@ pub fn run(args: &ReduceArgs) -> Result<(), String> {
         }
         md.push('\n');
     }
+    interpolation_check(&mut md, &d, &cfg, args.step)?;
     let (u_lo, u_hi) = (d.nodes[0].flow_speed, d.nodes[d.nodes.len() - 1].flow_speed);
     md.push_str(&format!("## What the reduced model leaves out\n\nOne mode: the first bending mode that the starting force leaves ringing at ~7 Hz (visible in the full model's first 0.5 s) is not in it, nor any memory of the wake beyond the amplitude (a growth and a decay through the same amplitude at the same speed share one σ). Between the identified speeds the tables are the polynomial in U through the two bracketing speeds and one more on each side where there is one (`rom::speed_weights`), taken along the speeds' limit cycles above the onset (each speed's tables at the same fraction of its limit-cycle amplitude, so that the limit cycle is the polynomial through theirs) and at a fixed amplitude below it (`flutter_physics::rom` docs). The starting force is not modelled: a run from rest starts at t = 0 with the amplitude identified for it (`start_amplitude`, interpolated in log between the speeds). Outside {u_lo}–{u_hi} m/s and above the identified amplitudes it extrapolates, and says so once.\n\n"));
     md.push_str("## Time histories\n\n");

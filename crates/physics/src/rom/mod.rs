@@ -30,11 +30,12 @@
 //! fixed amplitude the nodes' σ near a limit cycle differ by several 1/s (their
 //! crossings lie tens of volts apart) and the outer nodes enter with amplitudes they
 //! were not identified at: the limit cycle between the nodes bulged. Measured on the
-//! data of 2026-12-24 (`paper`, 1 MΩ, RMS tip): 18 m/s predicted from the other
-//! nodes +8.2 % at a fixed amplitude, +2.2 % along the limit cycles; 16 m/s, whose
-//! stencil without it includes the 12 m/s node (no limit cycle: fixed amplitude),
-//! +5.3 %. Below the onset (a node of the stencil without a limit cycle) the tables
-//! are interpolated at a fixed amplitude.
+//! data identified on 2026-12-24 (the data of commit 23f165a, `paper`, 1 MΩ, RMS
+//! tip), 18 m/s predicted from the other nodes: +8.2 % at a fixed amplitude, +2.2 %
+//! along the limit cycles. On the shipped data, the report's table "The
+//! interpolation in U" (`cargo xtask reduce`, docs/rom_paper_report.md). Below the
+//! onset (a node of the stencil without a limit cycle) the tables are interpolated
+//! at a fixed amplitude.
 //!
 //! The circuit sees the Norton source i_s = −C^S Δx/h of each step (held over the
 //! step: its charge is exact) and is advanced over the step by the full model's own
@@ -51,7 +52,7 @@
 //! `cargo run --release -p flutter_physics --example rom_rectifier_steps`); for
 //! the Norton port the terminal voltage is imposed. The mode is advanced by the
 //! classical Runge–Kutta scheme with the charge Q = C^S (V + x) at each stage from
-//! the stage's x and the circuit's response to it ([`StageCharge`]: exact for the
+//! the stage's x and the circuit's response to it (`StageCharge`: exact for the
 //! load R ∥ r and the Norton port's imposed V; held over the step for the
 //! rectifier, whose bridge acts back a step late; the electric energy is ~1e-3 of
 //! the mode's). With Q held for every circuit the limit cycle's error was first
@@ -338,7 +339,7 @@ fn scale_along_limit_cycles(w: &[(usize, f64)], limits: &[Option<f64>]) -> Optio
         a[slot] = limits.get(i).copied().flatten()?;
         a_sq += c * a[slot] * a[slot];
     }
-    if !(a_sq > 0.0) {
+    if a_sq.is_nan() || a_sq <= 0.0 {
         return None;
     }
     let a_bar = a_sq.sqrt();

@@ -97,7 +97,6 @@ fn pct(full: f64, rom: f64) -> f64 {
 /// Limit cycles at 15–20 m/s and R = 1e5–1e9 Ω: f within 1 %, RMS tip and voltage
 /// within 3 %, mean power within 5 % (issue 16, item 4).
 #[test]
-#[ignore = "fails today: at 19 m/s, 1 GΩ mean P +5.84 % (RMS tip +2.2 %, RMS V +2.9 %); 15 m/s within 0.9 % (P 1.8 %), 17 m/s tip +2.2…+2.3 %, V +2.35…+2.41 %, P +4.75…+4.87 %; frequencies within 0.1 % (issue 16; docs/rom_paper_report.md)"]
 fn rom_limit_cycles() {
     let mut failures = Vec::new();
     let rows = rows("lc");
@@ -117,7 +116,10 @@ fn rom_limit_cycles() {
             }
         }
     }
-    assert!(failures.is_empty(), "reduced model vs paper: {failures:#?}");
+    assert!(
+        failures.is_empty(),
+        "rom (its identified tables, data/rom_paper.json, or their interpolation in U, rom::speed_weights) vs paper: {failures:#?}"
+    );
 }
 
 /// The time from rest to 90 % of the limit cycle's RMS tip within 15 %.
@@ -135,7 +137,10 @@ fn rom_rise_time() {
             ));
         }
     }
-    assert!(failures.is_empty(), "reduced model vs paper: {failures:#?}");
+    assert!(
+        failures.is_empty(),
+        "rom (its identified growth rates or start amplitudes, data/rom_paper.json) vs paper: {failures:#?}"
+    );
 }
 
 /// Onset by the rule of `cargo xtask paper` (RMS tip above 1 mm; amplitude² linear in
@@ -165,7 +170,7 @@ fn rom_onset() {
 /// The wind ramp 12 → 20 → 12 m/s over 5 s: RMS voltage per 0.3 s window within 5 %
 /// after the first 0.5 s.
 #[test]
-#[ignore = "fails today: 4 of 15 windows, around the onset (0.5–1.7 s: +52, +10, −41, −5.5 %); 1.7–5.0 s within −1.0…+4.4 % (issue 16; docs/rom_paper_report.md)"]
+#[ignore = "fails today: 1 of 15 windows, 0.8–1.1 s (14.6–15.5 m/s, 0.26 V) +8.1 %; the others within −1.7…+4.5 % (issue 16; docs/rom_paper_report.md)"]
 fn rom_ramp() {
     let windows = rows("ramp_window");
     assert!(!windows.is_empty(), "reference: the ramp (cargo xtask reduce --long)");
@@ -180,13 +185,16 @@ fn rom_ramp() {
             (d.abs() > 5.0).then(|| format!("{}: {rms:.4} V vs {:.4} V ({d:+.1} %)", r.name, r.rms_voltage))
         })
         .collect();
-    assert!(failures.is_empty(), "ramp: {failures:#?}");
+    assert!(
+        failures.is_empty(),
+        "rom (its small-amplitude growth rates between the identified speeds, data/rom_paper.json) on the ramp: {failures:#?}"
+    );
 }
 
 /// The rectifier and 10 µF storage (10 MΩ across it) at 17 m/s from rest: stored
 /// energy at 5 s within 3 % (issue 16) of the full `paper` model's monolithic run
 /// (`rom_record paper 0:17,5:17 rectifier`, row `valrect` of the references:
-/// 1.9451e-4 J; measured +1.20 %, docs/rom_paper_report.md).
+/// 1.9451e-4 J; measured −2.04 %, docs/rom_paper_report.md).
 #[test]
 fn rom_rectifier_storage() {
     let r = rows("storage");
