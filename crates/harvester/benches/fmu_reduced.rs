@@ -3,7 +3,9 @@
 //! C interface, as a master pays it: fmi2SetReal(flow_speed), fmi2DoStep(t, 1 ms),
 //! fmi2GetReal of three outputs (tip displacement, voltage, power); at 17 m/s on the
 //! limit cycle (after 1 s), with the internal load R = 1 MΩ and with the rectifier and
-//! storage (`circuit.kind = rectifier`). 1000× real time is 1 µs per iteration.
+//! storage (`circuit.kind = rectifier`); and the rectifier in a gusting wind,
+//! U = 17 + sin(πt) m/s, a new flow speed at every step (the reduced model refills
+//! its tables' row for it). 1000× real time is 1 µs per iteration.
 //!
 //! Run: `cargo xtask fmu && cargo bench -p flutter_harvester --bench fmu_reduced`.
 
@@ -24,7 +26,14 @@ fn bench(c: &mut Criterion) {
         .expect("load");
     let guid = Variant::by_preset("reduced").unwrap().guid();
     let mut g = c.benchmark_group("fmu_reduced");
-    for (label, kind) in [("resistive_1MOhm_17ms_h1ms", 1), ("rectifier_17ms_h1ms", 2)] {
+    let steady = |_: f64| 17.0;
+    let gusting = |t: f64| 17.0 + (std::f64::consts::PI * t).sin();
+    let cases: [(&str, i32, &dyn Fn(f64) -> f64); 3] = [
+        ("resistive_1MOhm_17ms_h1ms", 1, &steady),
+        ("rectifier_17ms_h1ms", 2, &steady),
+        ("rectifier_gusting_16to18ms_h1ms", 2, &gusting),
+    ];
+    for (label, kind, wind) in cases {
         let mut s = fmu.instantiate(label, &guid, false).unwrap();
         s.setup_experiment(0.0, None).unwrap();
         s.set_real(&[vr("flow_speed")], &[17.0]).unwrap();
@@ -38,7 +47,7 @@ fn bench(c: &mut Criterion) {
         let outputs = [vr("tip_displacement"), vr("voltage"), vr("power")];
         let mut values = [0.0; 3];
         let mut step = |s: &mut fmi2_host::Slave<'_>| {
-            s.set_real(&flow_speed, &[17.0]).unwrap();
+            s.set_real(&flow_speed, &[wind(t)]).unwrap();
             assert_eq!(s.do_step_raw(t, H, true), FMI2_OK);
             s.get_real(&outputs, &mut values).unwrap();
             t += H;

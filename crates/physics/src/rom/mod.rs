@@ -192,8 +192,16 @@ pub struct RomState {
 #[derive(Clone, Debug, PartialEq)]
 struct Row {
     flow_speed: f64,
-    growth: Vec<f64>,
-    omega_sq: Vec<f64>,
+    /// (node, weight w_i, amplitude scale) of σ and ω² at this speed: at the
+    /// amplitude nodes A_k, σ(A_k) = Σ w_i σ_i(A_k · scale_i) ([`speed_weights`],
+    /// [`scale_along_limit_cycles`]), linear in A between them.
+    stencil: [(usize, f64, f64); 4],
+    stencil_len: usize,
+    /// (σ, ω²) at the amplitude nodes, each computed when first needed at this
+    /// speed (valid where its stamp is `generation`): a flow speed that changes at
+    /// every step (a wind record) resamples only the nodes the mode reaches.
+    grid: Vec<std::cell::Cell<(f64, f64, u64)>>,
+    generation: u64,
     mass: f64,
     reference_frequency: f64,
     top: f64,
@@ -233,6 +241,13 @@ pub struct Reduced {
     data: std::sync::Arc<RomData>,
     /// [`limit_amplitude`] of each node's open-circuit growth table.
     limits: Vec<Option<f64>>,
+    /// Each node's ω² table.
+    omega_sq: Vec<Vec<f64>>,
+    /// 1/(A₁ − A₀) of the uniform amplitude nodes.
+    amplitude_step_inverse: f64,
+    /// [`relaxation_over_step`]'s factors over h/2 and h for (h, G), kept: both
+    /// change only when the master changes the step or the load.
+    relaxation: (f64, f64, [(f64, f64); 2]),
     c_s: f64,
     length: f64,
     state: RomState,
@@ -261,15 +276,8 @@ struct StageCharge {
 }
 
 impl StageCharge {
-    fn new(circuit: &Circuit, c_s: f64, h: f64, x0: f64, v0: f64) -> Self {
-        let (half, full) = match circuit {
-            Circuit::Resistive { load, leakage } => {
-                let g = parallel_conductance(*load, *leakage);
-                (relaxation_over_step(0.5 * h, c_s, g), relaxation_over_step(h, c_s, g))
-            }
-            Circuit::Norton { .. } => ((1.0, 0.0), (1.0, 0.0)),
-            Circuit::Rectifier { .. } => ((1.0, 1.0), (1.0, 1.0)),
-        };
+    /// From the factors (d, φ) over [h/2, h] (for the load: [`relaxation_over_step`]'s).
+    fn new(c_s: f64, [half, full]: [(f64, f64); 2], x0: f64, v0: f64) -> Self {
         Self { c_s, x0, v0, q0: c_s * (v0 + x0), half, full }
     }
 
@@ -318,14 +326,6 @@ pub fn limit_amplitude(amplitudes: &[f64], growth: &[f64]) -> Option<f64> {
         let (g0, g1) = (growth[k - 1], growth[k]);
         amplitudes[k - 1] + (amplitudes[k] - amplitudes[k - 1]) * g0 / (g0 - g1)
     })
-}
-
-/// Table `t` on the uniform `amplitudes` at `a` (linear between the nodes, the last
-/// interval's straight line past the last).
-fn table_at(amplitudes: &[f64], t: &[f64], a: f64) -> f64 {
-    let da = amplitudes[1] - amplitudes[0];
-    let k = ((a / da) as usize).min(amplitudes.len() - 2);
-    lerp(t[k], t[k + 1], a / da - k as f64)
 }
 
 /// The amplitude scales a_i/ā of the interpolation along the limit cycles, one per
@@ -386,9 +386,14 @@ impl Reduced {
         let load_on = Self::rectifier_of(config).load.switch(false, v_st);
         let state =
             RomState { x: x0, circuit: RectifierState { v: 0.0, v_st, load_on }, ..Default::default() };
+        let omega_sq = data.nodes.iter().map(|n| n.frequency.iter().map(|w| w * w).collect()).collect();
+        let amplitude_step_inverse = 1.0 / (data.amplitudes[1] - data.amplitudes[0]);
         let mut rom = Self {
             data,
             limits,
+            omega_sq,
+            amplitude_step_inverse,
+            relaxation: (f64::NAN, f64::NAN, [(1.0, 1.0); 2]),
             c_s,
             length: config.beam.length,
             state,
@@ -418,8 +423,10 @@ impl Reduced {
     fn row_of(data: &RomData, limits: &[Option<f64>], u: f64) -> Row {
         let mut row = Row {
             flow_speed: f64::NAN,
-            growth: Vec::new(),
-            omega_sq: Vec::new(),
+            stencil: [(0, 0.0, 1.0); 4],
+            stencil_len: 0,
+            grid: vec![std::cell::Cell::new((0.0, 0.0, 0)); data.amplitudes.len()],
+            generation: 0,
             mass: 0.0,
             reference_frequency: 0.0,
             top: 0.0,
@@ -437,35 +444,35 @@ impl Reduced {
         let n = &data.nodes;
         let (w, k) = speed_weights(n, u);
         let w = &w[..k];
-        let sum = |f: &dyn Fn(&SpeedNode) -> f64| w.iter().map(|&(i, c)| c * f(&n[i])).sum::<f64>();
         row.flow_speed = u;
-        row.growth.clear();
-        row.omega_sq.clear();
-        let amps = &data.amplitudes;
-        match scale_along_limit_cycles(w, limits) {
-            // along the limit cycles: node i's tables at A a_i/ā
-            Some(scale) => {
-                for &a in amps {
-                    let (mut g, mut o) = (0.0, 0.0);
-                    for (&(i, c), r) in w.iter().zip(scale) {
-                        g += c * table_at(amps, &n[i].growth, a * r);
-                        o += c * table_at(amps, &n[i].frequency, a * r).powi(2);
-                    }
-                    row.growth.push(g);
-                    row.omega_sq.push(o);
-                }
+        // along the limit cycles node i's tables at A a_i/ā; else at A
+        let scale = scale_along_limit_cycles(w, limits).unwrap_or([1.0; 4]);
+        for (slot, (&(i, c), r)) in w.iter().zip(scale).enumerate() {
+            row.stencil[slot] = (i, c, r);
+        }
+        row.stencil_len = w.len();
+        row.generation += 1;
+        // the other quantities at the same weights (plain loops: a wind record
+        // refills the row at every step)
+        row.mass = 0.0;
+        row.reference_frequency = 0.0;
+        row.tip = [0.0; 2];
+        row.lift = [0.0; 2];
+        row.shape.clear();
+        row.shape.resize(n[0].shape.len(), [0.0; 2]);
+        for &(i, c) in w {
+            let s = &n[i];
+            row.mass += c * s.modal_mass;
+            row.reference_frequency += c * s.reference_frequency;
+            for j in 0..2 {
+                row.tip[j] += c * s.tip[j];
+                row.lift[j] += c * s.lift[j];
             }
-            None => {
-                row.growth.extend((0..amps.len()).map(|a| sum(&|s| s.growth[a])));
-                row.omega_sq.extend((0..amps.len()).map(|a| sum(&|s| s.frequency[a] * s.frequency[a])));
+            for (acc, g) in row.shape.iter_mut().zip(&s.shape) {
+                acc[0] += c * g[0];
+                acc[1] += c * g[1];
             }
         }
-        row.mass = sum(&|s| s.modal_mass);
-        row.reference_frequency = sum(&|s| s.reference_frequency);
-        row.tip = [sum(&|s| s.tip[0]), sum(&|s| s.tip[1])];
-        row.lift = [sum(&|s| s.lift[0]), sum(&|s| s.lift[1])];
-        row.shape.clear();
-        row.shape.extend((0..n[0].shape.len()).map(|j| [sum(&|s| s.shape[j][0]), sum(&|s| s.shape[j][1])]));
         // the identified range: linear between the bracketing nodes
         let j = n.partition_point(|s| s.flow_speed <= u);
         row.top = if j == 0 || j == n.len() {
@@ -483,12 +490,47 @@ impl Reduced {
     /// σ and ω² at amplitude `amp` (linear between the amplitude nodes; straight
     /// extrapolation past the last).
     fn tables(&self, amp: f64) -> (f64, f64) {
-        let a = &self.data.amplitudes;
-        let da = a[1] - a[0];
-        let k = ((amp / da) as usize).min(a.len() - 2);
-        let w = amp / da - k as f64;
-        let r = &self.row;
-        (lerp(r.growth[k], r.growth[k + 1], w), lerp(r.omega_sq[k], r.omega_sq[k + 1], w))
+        let z = amp * self.amplitude_step_inverse;
+        let k = (z as usize).min(self.data.amplitudes.len() - 2);
+        let w = z - k as f64;
+        let ((s0, o0), (s1, o1)) = (self.grid_value(k), self.grid_value(k + 1));
+        (lerp(s0, s1, w), lerp(o0, o1, w))
+    }
+
+    /// (σ, ω²) of the row at amplitude node `k` (module docs: each node's tables at
+    /// A_k times its scale; at a scale of 1 its own node).
+    fn grid_value(&self, k: usize) -> (f64, f64) {
+        let cell = &self.row.grid[k];
+        let (s, o, stamp) = cell.get();
+        if stamp == self.row.generation {
+            return (s, o);
+        }
+        let last = self.data.amplitudes.len() - 2;
+        let (mut sigma, mut omega_sq) = (0.0, 0.0);
+        for &(i, c, scale) in &self.row.stencil[..self.row.stencil_len] {
+            let (g, o) = (&self.data.nodes[i].growth, &self.omega_sq[i]);
+            if scale == 1.0 {
+                sigma += c * g[k];
+                omega_sq += c * o[k];
+            } else {
+                let z = self.data.amplitudes[k] * scale * self.amplitude_step_inverse;
+                let m = (z as usize).min(last);
+                let w = z - m as f64;
+                sigma += c * lerp(g[m], g[m + 1], w);
+                omega_sq += c * lerp(o[m], o[m + 1], w);
+            }
+        }
+        cell.set((sigma, omega_sq, self.row.generation));
+        (sigma, omega_sq)
+    }
+
+    /// [`relaxation_over_step`] over h/2 and h with the conductance `g` (kept).
+    fn relaxation(&mut self, h: f64, g: f64) -> [(f64, f64); 2] {
+        if (self.relaxation.0, self.relaxation.1) != (h, g) {
+            let f = [relaxation_over_step(0.5 * h, self.c_s, g), relaxation_over_step(h, self.c_s, g)];
+            self.relaxation = (h, g, f);
+        }
+        self.relaxation.2
     }
 
     /// ẍ at (x, ẋ) with the charge `q`.
@@ -526,7 +568,12 @@ impl Reduced {
         };
         // classical Runge–Kutta on (x, ẋ), the charge at each stage from its x
         let (x, v) = (s.x, s.x_dot);
-        let charge = StageCharge::new(circuit, self.c_s, h, x, v_terminal);
+        let factors = match circuit {
+            Circuit::Resistive { load, leakage } => self.relaxation(h, parallel_conductance(*load, *leakage)),
+            Circuit::Norton { .. } => [(1.0, 0.0); 2],
+            Circuit::Rectifier { .. } => [(1.0, 1.0); 2],
+        };
+        let charge = StageCharge::new(self.c_s, factors, x, v_terminal);
         let k1 = (v, self.accel(x, v, charge.q0));
         let xa = x + 0.5 * h * k1.0;
         let k2 = (v + 0.5 * h * k1.1, self.accel(xa, v + 0.5 * h * k1.1, charge.at(charge.half, xa)));
@@ -541,10 +588,10 @@ impl Reduced {
         // the circuit over the step with the source current held (its charge over
         // the step is exact)
         match circuit {
-            Circuit::Resistive { load, leakage } => {
+            Circuit::Resistive { .. } => {
                 // C^S ∥ G's exact response to the held source current (its charge
                 // −C^S Δx is the mode's): no sub-steps at any h
-                let (decay, phi) = relaxation_over_step(h, self.c_s, parallel_conductance(*load, *leakage));
+                let (decay, phi) = factors[1];
                 next.circuit.v = decay * s.circuit.v - phi * (x1 - x);
             }
             Circuit::Norton { terminal_voltage } => next.circuit.v = *terminal_voltage,
@@ -855,7 +902,8 @@ mod tests {
             Reduced::fill_row(&rom.data, &rom.limits, u, &mut rom.row);
             let (w, k) = speed_weights(&rom.data.nodes, u);
             let a_bar = w[..k].iter().map(|&(i, c)| c * a[i].unwrap().powi(2)).sum::<f64>().sqrt();
-            let crossing = limit_amplitude(&rom.data.amplitudes, &rom.row.growth).expect("a limit cycle");
+            let growth: Vec<f64> = (0..33).map(|m| rom.grid_value(m).0).collect();
+            let crossing = limit_amplitude(&rom.data.amplitudes, &growth).expect("a limit cycle");
             assert!(
                 (crossing - a_bar).abs() < 1e-9,
                 "at {u} m/s: σ crosses 0 at {crossing} V, not {a_bar} V"
@@ -875,7 +923,7 @@ mod tests {
             assert!(w[..k].iter().any(|&(i, _)| i == 0), "at {u} m/s");
             for m in 0..33 {
                 let fixed: f64 = w[..k].iter().map(|&(i, c)| c * rom.data.nodes[i].growth[m]).sum();
-                assert_eq!(rom.row.growth[m], fixed, "at {u} m/s, amplitude node {m}");
+                assert!((rom.grid_value(m).0 - fixed).abs() < 1e-12, "at {u} m/s, amplitude node {m}");
             }
         }
     }
