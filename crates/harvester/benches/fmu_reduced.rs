@@ -26,14 +26,14 @@ fn bench(c: &mut Criterion) {
         .expect("load");
     let guid = Variant::by_preset("reduced").unwrap().guid();
     let mut g = c.benchmark_group("fmu_reduced");
-    let steady = |_: f64| 17.0;
-    let gusting = |t: f64| 17.0 + (std::f64::consts::PI * t).sin();
-    let cases: [(&str, i32, &dyn Fn(f64) -> f64); 3] = [
-        ("resistive_1MOhm_17ms_h1ms", 1, &steady),
-        ("rectifier_17ms_h1ms", 2, &steady),
-        ("rectifier_gusting_16to18ms_h1ms", 2, &gusting),
+    // (label, circuit.kind, whether U = 17 + sin(πt) m/s instead of 17 m/s)
+    let cases = [
+        ("resistive_1MOhm_17ms_h1ms", 1, false),
+        ("rectifier_17ms_h1ms", 2, false),
+        ("rectifier_gusting_16to18ms_h1ms", 2, true),
     ];
-    for (label, kind, wind) in cases {
+    for (label, kind, gusting) in cases {
+        let wind = |t: f64| if gusting { 17.0 + (std::f64::consts::PI * t).sin() } else { 17.0 };
         let mut s = fmu.instantiate(label, &guid, false).unwrap();
         s.setup_experiment(0.0, None).unwrap();
         s.set_real(&[vr("flow_speed")], &[17.0]).unwrap();
