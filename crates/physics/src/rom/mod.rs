@@ -891,7 +891,7 @@ mod tests {
     }
 
     /// Above the onset the limit cycle between the nodes is the polynomial through
-    /// theirs (ā² = Σ w_i a_i², module docs): here within 1e-9 V at 15–20 m/s,
+    /// theirs (ā² = Σ w_i a_i², module docs): here within 1e-9 V at 16–20 m/s,
     /// while at a fixed amplitude it would bulge; below the onset (a node without a
     /// limit cycle in the stencil) the row is the polynomial at a fixed amplitude.
     #[test]
