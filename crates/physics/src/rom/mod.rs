@@ -74,8 +74,8 @@
 //! every step (a wind record) then costs a lookup and the mix of two rows instead of
 //! the polynomial's weights and the stencil's tables at every step; at the table's
 //! speeds (15, 17 and 19 m/s among them) the tables are the exact rows bit for bit.
-//! Between them, on the committed data, σ is within 6.0e-3 1/s and ω within
-//! 1.9e-5 of the exact rows' (over 401 speeds and 51 amplitudes up to the last
+//! Between them, on the committed data, σ is within 5.5e-3 1/s and ω within
+//! 1.5e-5 of the exact rows' (over 401 speeds and 51 amplitudes up to the last
 //! amplitude node; this module's test, bounds 1e-2 1/s and 5e-5), the interpolation's
 //! second-order error in ΔU, largest where the stencil's weights change interval.
 //!
@@ -438,8 +438,8 @@ fn shape_station(length: f64, i: usize) -> f64 {
 /// the two nodes that bracket U and one more on each side where there is one (a
 /// cubic inside, a quadratic in the end intervals), the end node's tables outside.
 /// σ(A, U) at a fixed amplitude is smooth in U but not straight: on the committed
-/// data at A ≈ 99 V its second difference over 14–16–18 m/s is +3.1 1/s, so the
-/// chord between 14 and 16 m/s overestimates σ at 15 m/s by ≈ 3.1/8 = 0.38 1/s,
+/// data at A ≈ 98.5 V its second difference over 14–16–18 m/s is +2.9 1/s, so a
+/// chord between 14 and 16 m/s would overestimate σ at 15 m/s by ≈ 2.9/8 = 0.37 1/s,
 /// which moves the limit cycle there by several percent; the polynomial's error is
 /// of the third difference instead. Returns (node, weight) pairs and their count.
 pub fn speed_weights(nodes: &[SpeedNode], u: f64) -> ([(usize, f64); 4], usize) {

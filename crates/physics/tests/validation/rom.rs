@@ -170,7 +170,7 @@ fn rom_onset() {
 /// The wind ramp 12 → 20 → 12 m/s over 5 s: RMS voltage per 0.3 s window within 5 %
 /// after the first 0.5 s.
 #[test]
-#[ignore = "fails today: 1 of 15 windows, 0.8–1.1 s (14.6–15.5 m/s, 0.26 V) +8.1 %; the others within −1.7…+4.5 % (issue 16; docs/rom_paper_report.md)"]
+#[ignore = "fails today: 1 of 15 windows, 1.1–1.4 s (15.5–16.5 m/s, the fastest growth) −5.5 %; the others within −1.6…+3.2 % (issue 16; docs/rom_paper_report.md)"]
 fn rom_ramp() {
     let windows = rows("ramp_window");
     assert!(!windows.is_empty(), "reference: the ramp (cargo xtask reduce --long)");
@@ -187,14 +187,14 @@ fn rom_ramp() {
         .collect();
     assert!(
         failures.is_empty(),
-        "rom (its small-amplitude growth rates between the identified speeds, data/rom_paper.json) on the ramp: {failures:#?}"
+        "rom (its growth rates in a changing flow speed, data/rom_paper.json; docs/rom_fmu.md) on the ramp: {failures:#?}"
     );
 }
 
 /// The rectifier and 10 µF storage (10 MΩ across it) at 17 m/s from rest: stored
 /// energy at 5 s within 3 % (issue 16) of the full `paper` model's monolithic run
 /// (`rom_record paper 0:17,5:17 rectifier`, row `valrect` of the references:
-/// 1.9451e-4 J; measured −2.04 %, docs/rom_paper_report.md).
+/// 1.9451e-4 J; measured −1.92 %, docs/rom_paper_report.md).
 #[test]
 fn rom_rectifier_storage() {
     let r = rows("storage");
