@@ -170,7 +170,7 @@ fn rom_onset() {
 /// The wind ramp 12 → 20 → 12 m/s over 5 s: RMS voltage per 0.3 s window within 5 %
 /// after the first 0.5 s.
 #[test]
-#[ignore = "fails today: 1 of 15 windows, 1.1–1.4 s (15.5–16.5 m/s, the fastest growth) −5.5 %; the others within −1.6…+3.2 % (issue 16; docs/rom_paper_report.md)"]
+#[ignore = "fails today: 1 of 15 windows, 1.1–1.4 s (15.5–16.5 m/s, the fastest growth) −5.5 %; the others within −1.5…+3.2 % (issue 16; docs/rom_paper_report.md)"]
 fn rom_ramp() {
     let windows = rows("ramp_window");
     assert!(!windows.is_empty(), "reference: the ramp (cargo xtask reduce --long)");
