@@ -24,6 +24,7 @@ use std::sync::Arc;
 use flutter_physics::rom::identify::{EnvelopePoint, envelope, legs, read_csv};
 use flutter_physics::rom::record::{SHAPE_STATIONS, Sample, Schedule};
 use flutter_physics::rom::{paper_data, simulate};
+use flutter_physics::signal::time_mean;
 
 /// The identification's skip after a change of speed \[s\] (`identify::Settings`).
 const SKIP: f64 = 0.04;
@@ -57,9 +58,15 @@ fn reduced(schedule: &Schedule) -> Vec<Sample> {
     out
 }
 
-fn rms(v: &[Sample], (a, b): (f64, f64), f: impl Fn(&Sample) -> f64) -> f64 {
-    let w: Vec<f64> = v.iter().filter(|s| s.t > a && s.t <= b).map(f).collect();
-    (w.iter().map(|x| x * x).sum::<f64>() / w.len() as f64).sqrt()
+/// RMS of `f` over the window `w`, by the time mean the validation test and the report
+/// take ([`time_mean`]).
+fn rms(v: &[Sample], w: (f64, f64), f: impl Fn(&Sample) -> f64) -> f64 {
+    time_mean(v.iter().map(|s| (s.t, f(s))), |x| x * x, w).sqrt()
+}
+
+/// The end of the §3.2 starting force \[s\] (the `paper` preset's).
+fn release() -> f64 {
+    flutter_physics::presets::preset("paper").expect("preset").excitation.duration
 }
 
 fn pct(full: f64, reduced: f64) -> f64 {
@@ -84,7 +91,7 @@ fn compare(path: &str, schedule: &str) {
     let full = trace(path);
     let schedule = Schedule::parse(schedule).expect("schedule");
     let rom = reduced(&schedule);
-    let release = flutter_physics::presets::preset("paper").expect("preset").excitation.duration;
+    let release = release();
     println!("| window [s] | V_p full [V] | reduced | Δ | V full [V] | reduced | Δ |");
     println!("|---|---|---|---|---|---|---|");
     let mut a = 0.5;
@@ -137,13 +144,12 @@ fn steps(paths: &[String]) {
     println!("|---|---|---|---|---|---|");
     for path in paths {
         let samples = trace(path);
-        let release = flutter_physics::presets::preset("paper").expect("preset").excitation.duration;
         let legs = legs(&samples);
         for pair in legs.windows(2) {
             let ((ua, a), (ub, b)) = (pair[0], pair[1]);
             let from_rest = a[0].t < 1e-3;
             let (Some(ea), Some(eb)) =
-                (envelope(a, SKIP, from_rest.then_some(release)), envelope(b, SKIP, None))
+                (envelope(a, SKIP, from_rest.then_some(release())), envelope(b, SKIP, None))
             else {
                 continue;
             };
